@@ -1,0 +1,2 @@
+/* massprops: to be written */
+typedef int elbow_massprops_placeholder_;

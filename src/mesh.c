@@ -1,0 +1,2 @@
+/* mesh: to be written */
+typedef int elbow_mesh_placeholder_;

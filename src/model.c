@@ -1,0 +1,2 @@
+/* model: to be written */
+typedef int elbow_model_placeholder_;

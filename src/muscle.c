@@ -1,0 +1,2 @@
+/* muscle: to be written */
+typedef int elbow_muscle_placeholder_;

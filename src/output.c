@@ -1,0 +1,2 @@
+/* output: to be written */
+typedef int elbow_output_placeholder_;

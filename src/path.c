@@ -1,0 +1,2 @@
+/* path: to be written */
+typedef int elbow_path_placeholder_;

@@ -1,0 +1,2 @@
+/* plot: to be written */
+typedef int elbow_plot_placeholder_;

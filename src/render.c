@@ -1,0 +1,2 @@
+/* render: to be written */
+typedef int elbow_render_placeholder_;

@@ -1,0 +1,2 @@
+/* run: to be written */
+typedef int elbow_run_placeholder_;

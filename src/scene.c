@@ -1,0 +1,2 @@
+/* scene: to be written */
+typedef int elbow_scene_placeholder_;

@@ -1,0 +1,2 @@
+/* sim: to be written */
+typedef int elbow_sim_placeholder_;
