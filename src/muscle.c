@@ -1,2 +1,560 @@
-/* muscle: to be written */
-typedef int elbow_muscle_placeholder_;
+/* muscle.c: pure muscle and neuron laws for elbowsim (no ODE, no allocation, no globals, no I/O).
+ *
+ * Units: SI (m, N, s, V) unless a name says otherwise; the neuron keeps AnimatLab's internal
+ * mV / nA / ms. Sign convention for every velocity here: positive = lengthening.
+ *
+ * ---------------------------------------------------------------------------------------------
+ * 1. AnimatLab linear-Hill muscle (LinearHillMuscle)
+ * ---------------------------------------------------------------------------------------------
+ * Source: AnimatLab 2 public source, NeuroRoboticTech/AnimatLabPublicSource,
+ * Libraries/AnimatSim/LinearHillMuscle.cpp (unchanged since 2011), SigmoidGain.cpp,
+ * LengthTensionGain.cpp; summarised in shared/reference/animatlab-muscle-neuron.md, sections 1-3.
+ * The model is the Shadmehr & Wise linear Hill form (series spring Kse, parallel spring Kpe,
+ * damper B in parallel with Kpe, contractile force A):
+ *
+ *     dT/dt = (Kse / B) [ Kpe x + B v - (1 + Kpe/Kse) T_int + A ]                    (1.1)
+ *
+ *     x = L - L_rest      displacement, m (NOT clipped at 0)
+ *     v = dL/dt           lengthening speed, m/s; AnimatLab: v = (L - L_prev)/dt (backward difference)
+ *     A = TL(L) ST(Vm)    active force, N
+ *     TL(L)  = max(0, 1 - (L - L_rest)^2 / Lwidth^2)                                  (1.2)
+ *     ST(Vm) = D + B_st / (1 + exp(C (A_x - Vm))), clamped >= 0                        (1.3)
+ *              strict limits when enabled: Vm < lower -> lower_output, Vm > upper -> upper_output,
+ *              Vm exactly on a limit still goes through the sigmoid.
+ *
+ * Integration, in AnimatLab's order, once per physics step dt: L_prev = previous L, new L,
+ * x, v, A, forward Euler T_int += dT/dt dt, output T = clamp(T_int, 0, MaxTension). Only the
+ * output is clamped; T_int stays unclamped (AnimatLab: keeps the time constant right when a slack
+ * muscle is re-stretched). AnimatLab uses float; we use double (differences ~1e-7 relative).
+ * Closed forms: isometric steady state T_ss = (Kpe x + A)/(1 + Kpe/Kse); time constant
+ * tau_T = B/(Kse + Kpe) (0.1 s with the paper's 1000/200/120); Euler factor dt/tau_T = 0.01 at 1 ms.
+ *
+ * Defaults = the Limb Stiffness / Stretch Reflex arm (= the paper's constants): Kse 1000 N/m,
+ * Kpe 200 N/m, B 120 N s/m, MaxTension 100 N, ST: x-offset -0.040 V, amplitude 1000 N,
+ * steepness 150 /V, y-offset 0 N, limits on: -0.100 V -> 0 N, 0 V -> 1000 N.
+ * rest_length and l_width default to 0 = "from the geometry": when a muscle first gets its
+ * attachments, AnimatLab's GUI sets RestingLength to the current path length and Lwidth to 0.3 x
+ * that length (AttachmentsTypeEditor.vb); the simulator must do the same at start with
+ * linear_hill_with_rest_length() (the shipped arm itself uses L_rest 0.33534 m, Lwidth 0.10 m).
+ * AnimatLab skips applying forces when T <= 1e-5 N; that is the force applier's business.
+ *
+ * Velocity source: linear_hill_step() uses AnimatLab's backward difference (default, faithful:
+ * one step of lag in v); linear_hill_step_v() takes the analytic dL/dt the simulator gets from
+ * the path (dL/dt = J(q) qdot), which removes that lag. Both update length_prev.
+ *
+ * ---------------------------------------------------------------------------------------------
+ * 2. AnimatLab non-spiking integrate-and-fire neuron
+ * ---------------------------------------------------------------------------------------------
+ * Source: Libraries/IntegrateFireSim/Neuron.cpp (Heitler's model); reference section 4a.
+ * With E = V - V_rest (mV), I = I_ext/size (nA), G = 1 (no synapses, AHP, Ca, electrical), tau (ms):
+ *
+ *     E <- E exp(-G dt/tau) + (I/G)(1 - exp(-G dt/tau))          exact for constant I   (2.1)
+ *     V = V_rest + E (mV),  membrane voltage = V/1000 (V)
+ *     steady state V_ss = V_rest + I R, R = 1 MOhm / size (I in nA gives mV)             (2.2)
+ *
+ * Arm-tutorial motor neuron: V_rest -100 mV, tau 100 ms, size 1, threshold +50 mV (never reached,
+ * so spiking, accommodation and AHP are not modelled; neuron_above_threshold() reports a breach).
+ * 27 nA -> -73 mV, 32 nA -> -68 mV. Module step 0.2 ms (NEURON_DEFAULT_DT_S); because (2.1) is
+ * exact for piecewise-constant input, the result does not depend on how a step is subdivided.
+ * In AnimatLab the muscle reads the voltage written after the previous physics step (one-step lag);
+ * the identity adapter copies MembraneVoltage (V) straight into ST().
+ *
+ * ---------------------------------------------------------------------------------------------
+ * 3. Hill-type musculotendon unit, Thelen 2003 as in OpenSim Thelen2003Muscle
+ * ---------------------------------------------------------------------------------------------
+ * Sources: Thelen DG, "Adjustment of muscle mechanics model parameters to simulate dynamic
+ * contractions in older adults", J Biomech Eng 125:70-77, 2003; OpenSim opensim-core
+ * OpenSim/Actuators/Thelen2003Muscle.cpp, MuscleFirstOrderActivationDynamicModel.cpp,
+ * MuscleFixedWidthPennationModel; Hill AV, Proc R Soc B 126:136-195, 1938 (the hyperbola, paper
+ * section IV eq. (1)). Normalised quantities: lm~ = lm/lopt, v~ = (dlm/dt)/(vmax lopt), f = F/F0.
+ *
+ *   active force-length   fL = exp(-(lm~ - 1)^2 / gamma)                                    (3.1)
+ *   passive force-length  fPE = (exp(kPE (lm~ - 1)/e0) - 1) / (exp(kPE) - 1), lm~ > 1; else 0 (3.2)
+ *                         (fPE(1) = 0, fPE(1 + e0) = 1)
+ *   force-velocity, shortening (v~ <= 0, s = -v~ = shortening speed / vmax):
+ *                         f = (1 - s) / (1 + s/Af), 0 for s >= 1                            (3.3)
+ *     This is Hill's hyperbola exactly: (s + Af)(f + Af) = Af (1 + Af), i.e. in dimensional
+ *     form (v + b)(F + a) = b (F0 + a) with a = Af F0, b = Af vmax lopt. It is Thelen's eq. 6-7
+ *     concentric branch solved for f (full activation).
+ *   force-velocity, lengthening (v~ > 0):
+ *                         f = (1 + k Flen v~) / (1 + k v~),  k = r (1 + 1/Af) / (Flen - 1)     (3.4)
+ *     A hyperbola from f = 1 at v~ = 0 to the asymptote Flen. With r = 2 this is exactly Thelen's
+ *     eccentric branch (eq. 7 has (2 + 2/Af)), whose slope at v = 0 is twice the shortening slope
+ *     (1 + 1/Af): continuous but kinked. Default r = 1 (fv_ecc_slope_ratio) makes fV C1 at v = 0.
+ *     Optional (fv_activation_scaling): Thelen's eq. 6 factor, vmax_eff = (0.25 + 0.75 a) vmax.
+ *   pennation, constant thickness (fixed-width parallelogram): h = lopt sin(alpha0),
+ *                         sin(alpha) = h / lm; lm >= lmin = max(0.01 lopt, h / sin(acos 0.1))   (3.5)
+ *   rigid tendon:         lm = sqrt((Lmtu - lts)^2 + h^2), cos(alpha) = (Lmtu - lts)/lm,
+ *                         dlm/dt = (dLmtu/dt) cos(alpha)                                      (3.6)
+ *   force along the path  F_T = F0 (a fL fV + fPE) cos(alpha)                                 (3.7)
+ *   tendon (compliant):   eps = (lT - lts)/lts; fT = Ftoe/(e^kToe - 1) (exp(kToe eps/eToe) - 1)
+ *                         for 0 < eps <= eToe, fT = klin (eps - eToe) + Ftoe above, 0 if slack;  (3.8)
+ *                         kToe = 3, Ftoe = 0.33, eToe = 99 e0T e^3/(166 e^3 - 67) (~0.609 e0T),
+ *                         klin = 0.67/(e0T - eToe) (~1.712/e0T): C1 at eToe and fT(e0T) = 1.
+ *   activation (OpenSim MuscleFirstOrderActivationDynamicModel, a and u clamped to [amin, 1]):
+ *                         da/dt = (u - a)/tau, tau = tau_act (0.5 + 1.5 a) if u > a,
+ *                                                  tau_deact / (0.5 + 1.5 a) otherwise          (3.9)
+ *
+ * Compliant tendon: state = fibre length lm (m). hill_flv_compliant_step() integrates it with
+ * backward (implicit) Euler: it finds lm_{n+1} such that
+ *     F0 (a fL(lm) fV((lm - lm_n)/dt) + fPE(lm)) cos(alpha(lm)) = F0 fT(Lmtu_{n+1} - lm cos(alpha))
+ * by bracketed bisection on [lmin, max(l_slack, lm_n)]. This evaluates the force-velocity curve
+ * forward, so it never inverts fV (no singularity at a -> 0, fL -> 0 or f -> Flen), and it is
+ * stable for any dt even though the fibre-tendon time constant is well below 1 ms at low
+ * activation (where explicit integration of OpenSim's dlm/dt = fV^-1(...) would blow up).
+ * First order in dt. A slack, unloaded MTU shortening faster than vmax keeps the tendon at its
+ * slack length (the rigid-tendon answer). If the balance cannot be met above lmin, the fibre is
+ * held at lmin (fiber_at_min).
+ *
+ * Activation step: exponential relaxation towards u with the time constant taken at the
+ * midpoint of the step (predictor: half step with tau(a_n)); second order, bounded between a_n
+ * and u for any dt, so stable at 1 ms with tau_act (0.5 + 1.5 a) >= 7.5 ms and beyond.
+ *
+ * Constants. Default values follow the brief for this module / Thelen 2003 (young adults):
+ * gamma 0.45, kPE 4, e0 0.6, Af 0.25, Flen 1.4, vmax 10 lopt/s, e0T 0.033; activation from the
+ * OpenSim Thelen2003Muscle class defaults checked in its constructProperties(): tau_act 0.015 s,
+ * tau_deact 0.050 s, minimum activation 0.01. Note the OpenSim class defaults differ in two curve
+ * constants (KshapePassive 5.0, Flen 1.8), and arm26.osim (the rows of elbow-muscles.csv) sets
+ * per muscle: activation_time_constant 0.01, deactivation_time_constant 0.04, KshapeActive 0.5,
+ * KshapePassive 4, Af 0.3, Flen 1.8, FmaxTendonStrain 0.033, FmaxMuscleStrain 0.6; a caller that
+ * wants arm26 exactly must copy those as well as F0, lopt, lts, alpha0 and vmax from the CSV.
+ * Defaults for F0/lopt/lts/vmax (1000 N, 0.1 m, 0.2 m, 10) are OpenSim's Muscle defaults.
+ */
+#include "muscle.h"
+
+#include <math.h>
+
+/* ---------------------------------------------------------------------------------------------
+ * small helpers
+ * ------------------------------------------------------------------------------------------- */
+
+/* x limited to [lo, hi] */
+static double clampd(double x, double lo, double hi) {
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * 1. linear-Hill muscle
+ * ------------------------------------------------------------------------------------------- */
+
+/* Limb Stiffness arm values; rest_length/l_width 0 = set from the initial path length */
+LinearHillParams linear_hill_default_params(void) {
+    LinearHillParams p;
+    p.kse = 1000.0;
+    p.kpe = 200.0;
+    p.damping_b = 120.0;
+    p.max_tension = 100.0;
+    p.rest_length = 0.0;
+    p.l_width = 0.0;
+    p.st_x_offset = -0.040;
+    p.st_amplitude = 1000.0;
+    p.st_steepness = 150.0;
+    p.st_y_offset = 0.0;
+    p.st_use_limits = 1;
+    p.st_lower_limit = -0.100;
+    p.st_lower_output = 0.0;
+    p.st_upper_limit = 0.0;
+    p.st_upper_output = 1000.0;
+    return p;
+}
+
+/* AnimatLab GUI rule: RestingLength = initial length, Lwidth = 0.3 x that, where unset (0) */
+LinearHillParams linear_hill_with_rest_length(LinearHillParams p, double initial_length_m) {
+    if (p.rest_length <= 0.0) p.rest_length = initial_length_m;
+    if (p.l_width <= 0.0) p.l_width = 0.3 * p.rest_length;
+    return p;
+}
+
+/* reset state: no tension, previous length = initial length */
+LinearHillState linear_hill_init_state(double initial_length_m) {
+    LinearHillState s;
+    s.tension_internal = 0.0;
+    s.length_prev = initial_length_m;
+    return s;
+}
+
+/* inverted parabola in absolute length; a zero width is the limit of a vanishing parabola */
+double linear_hill_length_tension(const LinearHillParams *p, double length_m) {
+    double d = length_m - p->rest_length;
+    double w = p->l_width;
+    if (!(w > 0.0)) return d == 0.0 ? 1.0 : 0.0;
+    double tl = 1.0 - (d * d) / (w * w);
+    return tl > 0.0 ? tl : 0.0;
+}
+
+/* four-parameter sigmoid with AnimatLab's strict limits, clamped >= 0 */
+double linear_hill_stimulus_tension(const LinearHillParams *p, double voltage_V) {
+    double st;
+    if (p->st_use_limits && voltage_V < p->st_lower_limit) {
+        st = p->st_lower_output;
+    } else if (p->st_use_limits && voltage_V > p->st_upper_limit) {
+        st = p->st_upper_output;
+    } else {
+        /* exp overflows to inf beyond ~709; the amplitude term is then exactly 0 */
+        double arg = p->st_steepness * (p->st_x_offset - voltage_V);
+        st = p->st_y_offset + (arg > 700.0 ? 0.0 : p->st_amplitude / (1.0 + exp(arg)));
+    }
+    return st > 0.0 ? st : 0.0;
+}
+
+/* eq. (1.1); invalid stiffness/damping (<= 0) gives a zero rate (the loader validates) */
+double linear_hill_tension_rate(const LinearHillParams *p, double t_int, double displacement,
+                                double velocity, double active_force) {
+    double kse = p->kse, kpe = p->kpe, b = p->damping_b;
+    if (!(kse > 0.0) || !(b > 0.0)) return 0.0;
+    return (kse / b) * (kpe * displacement + b * velocity - (1.0 + kpe / kse) * t_int + active_force);
+}
+
+/* output clamp; T_int itself is never clamped */
+double linear_hill_output_tension(const LinearHillParams *p, double t_int) {
+    return clampd(t_int, 0.0, p->max_tension);
+}
+
+/* (Kpe x + A) / (1 + Kpe/Kse) */
+double linear_hill_isometric_tension(const LinearHillParams *p, double displacement, double active_force) {
+    if (!(p->kse > 0.0)) return 0.0;
+    double den = 1.0 + p->kpe / p->kse;
+    if (!(den > 0.0)) return 0.0;
+    return (p->kpe * displacement + active_force) / den;
+}
+
+/* B / (Kse + Kpe) */
+double linear_hill_time_constant(const LinearHillParams *p) {
+    double k = p->kse + p->kpe;
+    return k > 0.0 ? p->damping_b / k : 0.0;
+}
+
+/* the AnimatLab update with a given lengthening speed */
+static double linear_hill_advance(const LinearHillParams *p, LinearHillState *s, double length_m,
+                                  double velocity, double voltage_V, double dt_s) {
+    /* displacement (unclipped) and active force */
+    double x = length_m - p->rest_length;
+    double a = linear_hill_length_tension(p, length_m) * linear_hill_stimulus_tension(p, voltage_V);
+    /* forward Euler on the internal tension */
+    if (dt_s > 0.0) {
+        s->tension_internal += linear_hill_tension_rate(p, s->tension_internal, x, velocity, a) * dt_s;
+    }
+    s->length_prev = length_m;
+    return linear_hill_output_tension(p, s->tension_internal);
+}
+
+/* AnimatLab step: velocity from the backward difference of the path length */
+double linear_hill_step(const LinearHillParams *p, LinearHillState *s, double length_m,
+                        double voltage_V, double dt_s) {
+    double v = dt_s > 0.0 ? (length_m - s->length_prev) / dt_s : 0.0;
+    return linear_hill_advance(p, s, length_m, v, voltage_V, dt_s);
+}
+
+/* variant: caller-supplied (analytic) lengthening speed */
+double linear_hill_step_v(const LinearHillParams *p, LinearHillState *s, double length_m,
+                          double velocity_mps, double voltage_V, double dt_s) {
+    return linear_hill_advance(p, s, length_m, velocity_mps, voltage_V, dt_s);
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * 2. non-spiking integrate-and-fire neuron
+ * ------------------------------------------------------------------------------------------- */
+
+/* arm-tutorial motor neuron */
+NeuronParams neuron_default_params(void) {
+    NeuronParams p;
+    p.rest_potential_mV = -100.0;
+    p.time_constant_ms = 100.0;
+    p.relative_size = 1.0;
+    p.threshold_mV = 50.0;
+    return p;
+}
+
+/* at rest */
+NeuronState neuron_init_state(void) {
+    NeuronState s;
+    s.E_mV = 0.0;
+    return s;
+}
+
+/* I/size in nA (= mV across 1 MOhm); a non-positive size is treated as 1 */
+static double neuron_scaled_current(const NeuronParams *p, double current_nA) {
+    return p->relative_size > 0.0 ? current_nA / p->relative_size : current_nA;
+}
+
+/* exact exponential step, eq. (2.1) with G = 1; tau <= 0 jumps to the steady state */
+double neuron_step(const NeuronParams *p, NeuronState *s, double current_nA, double dt_s) {
+    double i = neuron_scaled_current(p, current_nA);
+    double dt_ms = dt_s * 1000.0;
+    if (dt_ms > 0.0) {
+        if (p->time_constant_ms > 0.0) {
+            double decay = exp(-dt_ms / p->time_constant_ms);
+            s->E_mV = s->E_mV * decay + i * (1.0 - decay);
+        } else {
+            s->E_mV = i;
+        }
+    }
+    return neuron_membrane_voltage(p, s);
+}
+
+/* V_rest + E, mV */
+double neuron_potential_mV(const NeuronParams *p, const NeuronState *s) {
+    return p->rest_potential_mV + s->E_mV;
+}
+
+/* MembraneVoltage in volts */
+double neuron_membrane_voltage(const NeuronParams *p, const NeuronState *s) {
+    return neuron_potential_mV(p, s) / 1000.0;
+}
+
+/* V_rest + I R, R = 1 MOhm / size */
+double neuron_steady_potential_mV(const NeuronParams *p, double current_nA) {
+    return p->rest_potential_mV + neuron_scaled_current(p, current_nA);
+}
+
+/* threshold breach check (the model does not spike) */
+int neuron_above_threshold(const NeuronParams *p, const NeuronState *s) {
+    return neuron_potential_mV(p, s) >= p->threshold_mV;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * 3. Thelen 2003 musculotendon unit
+ * ------------------------------------------------------------------------------------------- */
+
+/* Thelen tendon toe-region constants (Thelen 2003; exact forms from OpenSim calcfse) */
+#define THELEN_KTOE 3.0
+#define THELEN_FTOE 0.33
+
+/* Thelen 2003 curve constants, OpenSim activation defaults, OpenSim Muscle geometry defaults */
+HillFlvParams hill_flv_default_params(void) {
+    HillFlvParams p;
+    p.max_isometric_force = 1000.0;
+    p.optimal_fiber_length = 0.1;
+    p.tendon_slack_length = 0.2;
+    p.pennation_angle = 0.0;
+    p.max_contraction_velocity = 10.0;
+    p.fl_gamma = 0.45;
+    p.fpe_kpe = 4.0;
+    p.fpe_e0 = 0.6;
+    p.fv_af = 0.25;
+    p.fv_flen = 1.4;
+    p.fv_ecc_slope_ratio = 1.0;
+    p.fv_activation_scaling = 0;
+    p.tendon_strain_at_f0 = 0.033;
+    p.tau_act = 0.015;
+    p.tau_deact = 0.050;
+    p.min_activation = 0.01;
+    return p;
+}
+
+/* eq. (3.1); gamma <= 0 degenerates to a spike at lm~ = 1 */
+double hill_flv_active_fl(const HillFlvParams *p, double lm_norm) {
+    double d = lm_norm - 1.0;
+    if (!(p->fl_gamma > 0.0)) return d == 0.0 ? 1.0 : 0.0;
+    return exp(-(d * d) / p->fl_gamma);
+}
+
+/* eq. (3.2); kPE -> 0 is the linear limit (lm~ - 1)/e0 */
+double hill_flv_passive_fl(const HillFlvParams *p, double lm_norm) {
+    if (!(lm_norm > 1.0) || !(p->fpe_e0 > 0.0)) return 0.0;
+    double strain = (lm_norm - 1.0) / p->fpe_e0;
+    double k = p->fpe_kpe;
+    if (fabs(k) < 1e-12) return strain;
+    return expm1(k * strain) / expm1(k);
+}
+
+/* eqs. (3.3)-(3.4) */
+double hill_flv_fv(const HillFlvParams *p, double v_norm) {
+    double af = p->fv_af;
+    if (v_norm <= 0.0) {
+        /* shortening: Hill's hyperbola, zero at and beyond vmax */
+        double s = -v_norm;
+        if (s >= 1.0) return 0.0;
+        if (!(af > 0.0)) return s == 0.0 ? 1.0 : 0.0;
+        return (1.0 - s) / (1.0 + s / af);
+    }
+    /* lengthening: hyperbola from 1 to the asymptote Flen */
+    double flen = p->fv_flen;
+    double r = p->fv_ecc_slope_ratio > 0.0 ? p->fv_ecc_slope_ratio : 0.0;
+    if (!(flen > 1.0) || !(af > 0.0)) return 1.0;
+    double k = r * (1.0 + 1.0 / af) / (flen - 1.0);
+    return (1.0 + k * flen * v_norm) / (1.0 + k * v_norm);
+}
+
+/* eq. (3.8) */
+double hill_flv_tendon_fl(const HillFlvParams *p, double tendon_strain) {
+    double e0 = p->tendon_strain_at_f0;
+    if (!(tendon_strain > 0.0) || !(e0 > 0.0)) return 0.0;
+    double e3 = exp(THELEN_KTOE);
+    double etoe = 99.0 * e0 * e3 / (166.0 * e3 - 67.0);
+    double klin = (1.0 - THELEN_FTOE) / (e0 - etoe);
+    if (tendon_strain <= etoe) return THELEN_FTOE / (e3 - 1.0) * expm1(THELEN_KTOE * tendon_strain / etoe);
+    return klin * (tendon_strain - etoe) + THELEN_FTOE;
+}
+
+/* pennation parallelogram height h = lopt sin(alpha0), m */
+static double hill_flv_height(const HillFlvParams *p) {
+    return p->optimal_fiber_length * sin(p->pennation_angle);
+}
+
+/* eq. (3.5): 1 % of lopt, or the length at OpenSim's maximum pennation acos(0.1) */
+double hill_flv_min_fiber_length(const HillFlvParams *p) {
+    double lmin_abs = 0.01 * p->optimal_fiber_length;
+    double lmin_pen = fabs(hill_flv_height(p)) / sqrt(1.0 - 0.1 * 0.1);
+    return lmin_abs > lmin_pen ? lmin_abs : lmin_pen;
+}
+
+/* activation clamped to [amin, 1] */
+static double hill_flv_clamp_activation(const HillFlvParams *p, double a) {
+    double amin = clampd(p->min_activation, 0.0, 1.0);
+    return clampd(a, amin, 1.0);
+}
+
+/* normalised fibre velocity v~ = v / (vmax_eff lopt); invalid vmax or lopt gives 0 */
+static double hill_flv_norm_velocity(const HillFlvParams *p, double fiber_velocity, double a) {
+    double vmax = p->max_contraction_velocity;
+    if (p->fv_activation_scaling) vmax *= 0.25 + 0.75 * a;
+    double scale = vmax * p->optimal_fiber_length;
+    return scale > 0.0 ? fiber_velocity / scale : 0.0;
+}
+
+/* curves and forces for a result whose fibre length, velocity and cos(alpha) are set */
+static void hill_flv_fill_forces(const HillFlvParams *p, HillFlvResult *r) {
+    double lopt = p->optimal_fiber_length;
+    double f0 = p->max_isometric_force;
+    r->fiber_length_norm = lopt > 0.0 ? r->fiber_length / lopt : 0.0;
+    r->fiber_velocity_norm = hill_flv_norm_velocity(p, r->fiber_velocity, r->activation);
+    r->fl = hill_flv_active_fl(p, r->fiber_length_norm);
+    r->fv = hill_flv_fv(p, r->fiber_velocity_norm);
+    r->fpe = hill_flv_passive_fl(p, r->fiber_length_norm);
+    r->active_force = f0 * r->activation * r->fl * r->fv;
+    r->passive_force = f0 * r->fpe;
+    r->fiber_force = r->active_force + r->passive_force;
+}
+
+/* eq. (3.6)-(3.7), rigid tendon */
+HillFlvResult hill_flv_rigid(const HillFlvParams *p, double mtu_length, double mtu_velocity,
+                             double activation) {
+    HillFlvResult r = {0};
+    double h = hill_flv_height(p);
+    double lmin = hill_flv_min_fiber_length(p);
+    double along = mtu_length - p->tendon_slack_length;
+    double lm = sqrt(along * along + h * h);
+    r.activation = hill_flv_clamp_activation(p, activation);
+    /* geometry */
+    if (along > 0.0 && lm >= lmin) {
+        r.fiber_length = lm;
+        r.cos_alpha = along / lm;
+        r.fiber_velocity = mtu_velocity * r.cos_alpha;
+    } else {
+        /* MTU shorter than the tendon plus the shortest fibre: hold the fibre at lmin, at rest */
+        r.fiber_length = lmin;
+        r.cos_alpha = lmin > 0.0 ? sqrt(clampd(1.0 - (h / lmin) * (h / lmin), 0.0, 1.0)) : 1.0;
+        r.fiber_velocity = 0.0;
+        r.fiber_at_min = 1;
+    }
+    r.tendon_length = mtu_length - r.fiber_length * r.cos_alpha;
+    r.tendon_strain = 0.0;
+    /* forces */
+    hill_flv_fill_forces(p, &r);
+    r.tendon_force = r.fiber_force * r.cos_alpha;
+    return r;
+}
+
+/* compliant tendon at a given fibre state: fibre forces and the tendon's own force */
+HillFlvResult hill_flv_compliant_eval(const HillFlvParams *p, double fiber_length, double fiber_velocity,
+                                      double mtu_length, double activation) {
+    HillFlvResult r = {0};
+    double h = hill_flv_height(p);
+    double lmin = hill_flv_min_fiber_length(p);
+    double lts = p->tendon_slack_length;
+    r.activation = hill_flv_clamp_activation(p, activation);
+    /* geometry */
+    r.fiber_length = fiber_length;
+    if (!(fiber_length > lmin)) {
+        r.fiber_length = lmin;
+        r.fiber_at_min = 1;
+    }
+    r.fiber_velocity = fiber_velocity;
+    double sin_alpha = r.fiber_length > 0.0 ? h / r.fiber_length : 0.0;
+    r.cos_alpha = sqrt(clampd(1.0 - sin_alpha * sin_alpha, 0.0, 1.0));
+    r.tendon_length = mtu_length - r.fiber_length * r.cos_alpha;
+    r.tendon_strain = lts > 0.0 ? (r.tendon_length - lts) / lts : 0.0;
+    /* fibre forces, tendon force from the tendon curve */
+    hill_flv_fill_forces(p, &r);
+    r.tendon_force = p->max_isometric_force * hill_flv_tendon_fl(p, r.tendon_strain);
+    return r;
+}
+
+/* force-balance residual: fibre force along the tendon minus tendon force, N */
+static double hill_flv_residual(const HillFlvParams *p, double lm, double lm_prev, double dt_s,
+                                double mtu_length, double activation) {
+    double v = dt_s > 0.0 ? (lm - lm_prev) / dt_s : 0.0;
+    HillFlvResult r = hill_flv_compliant_eval(p, lm, v, mtu_length, activation);
+    return r.fiber_force * r.cos_alpha - r.tendon_force;
+}
+
+/* backward-Euler fibre-length step (dt <= 0: static equilibrium), solved by bisection */
+HillFlvResult hill_flv_compliant_step(const HillFlvParams *p, double fiber_length_prev,
+                                      double mtu_length, double activation, double dt_s) {
+    double h = hill_flv_height(p);
+    double lo = hill_flv_min_fiber_length(p);
+    double along_slack = mtu_length - p->tendon_slack_length;
+    double hi, lm;
+    double dt = dt_s > 0.0 ? dt_s : 0.0;
+    /* bracket: at lmin the tendon is most stretched; at or beyond the slack-tendon length
+     * (and not shortening) the residual is positive */
+    if (along_slack < 0.0) along_slack = 0.0;
+    hi = sqrt(along_slack * along_slack + h * h);
+    if (dt > 0.0 && fiber_length_prev > hi) hi = fiber_length_prev;
+    if (hi < lo) hi = lo;
+    if (hill_flv_residual(p, lo, fiber_length_prev, dt, mtu_length, activation) >= 0.0) {
+        lm = lo;
+    } else if (!(hill_flv_residual(p, hi, fiber_length_prev, dt, mtu_length, activation) > 0.0)) {
+        lm = hi; /* unreachable for valid parameters; keeps the result finite */
+    } else {
+        /* bisection to floating-point resolution: invariant R(lo) < 0 < R(hi) */
+        for (int it = 0; it < 200; it++) {
+            double mid = 0.5 * (lo + hi);
+            if (!(mid > lo) || !(mid < hi)) break;
+            if (hill_flv_residual(p, mid, fiber_length_prev, dt, mtu_length, activation) < 0.0) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lm = hi;
+    }
+    return hill_flv_compliant_eval(p, lm, dt > 0.0 ? (lm - fiber_length_prev) / dt : 0.0, mtu_length,
+                                   activation);
+}
+
+/* static fibre length of the compliant MTU */
+double hill_flv_compliant_equilibrium(const HillFlvParams *p, double mtu_length, double activation) {
+    return hill_flv_compliant_step(p, 0.0, mtu_length, activation, 0.0).fiber_length;
+}
+
+/* eq. (3.9) time constant for clamped a and u, s */
+static double hill_flv_activation_tau(const HillFlvParams *p, double a, double u) {
+    if (u > a) return p->tau_act * (0.5 + 1.5 * a);
+    return p->tau_deact / (0.5 + 1.5 * a);
+}
+
+/* eq. (3.9); a non-positive time constant (instantaneous model) has no finite rate: 0 */
+double hill_flv_activation_rate(const HillFlvParams *p, double activation, double excitation) {
+    double a = hill_flv_clamp_activation(p, activation);
+    double u = hill_flv_clamp_activation(p, excitation);
+    double tau = hill_flv_activation_tau(p, a, u);
+    return tau > 0.0 ? (u - a) / tau : 0.0;
+}
+
+/* exponential relaxation with a midpoint time constant; never crosses u */
+double hill_flv_activation_step(const HillFlvParams *p, double activation, double excitation,
+                                double dt_s) {
+    double a = hill_flv_clamp_activation(p, activation);
+    double u = hill_flv_clamp_activation(p, excitation);
+    if (!(dt_s > 0.0)) return a;
+    double tau0 = hill_flv_activation_tau(p, a, u);
+    if (!(tau0 > 0.0)) return u;
+    /* predictor: half step with tau(a_n); a_mid lies between a and u, so the branch is the same */
+    double a_mid = u + (a - u) * exp(-0.5 * dt_s / tau0);
+    double tau_mid = u > a ? p->tau_act * (0.5 + 1.5 * a_mid) : p->tau_deact / (0.5 + 1.5 * a_mid);
+    if (!(tau_mid > 0.0)) return u;
+    /* full step with the midpoint time constant */
+    return hill_flv_clamp_activation(p, u + (a - u) * exp(-dt_s / tau_mid));
+}
