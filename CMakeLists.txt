@@ -46,7 +46,8 @@ add_library(elbow_core STATIC
   src/muscle.c      # pure muscle and neuron laws (no ODE)
   src/mesh.c        # assimp import and mesh topology checks
   src/massprops.c   # mesh mass properties through ODE
-  src/scene.c       # YAML scene files -> ElbowModel (libfyaml)
+  src/stree.c       # YAML -> position-carrying tree, includes, --set (libfyaml)
+  src/scene.c       # scene tree -> ElbowModel, validated; resolved-scene writer
   src/model.c       # model defaults and derived quantities
   src/path.c        # muscle path geometry (via points, wrapping)
   src/sim.c         # ElbowModel -> ODE state, staged step, coordinates, residuals
@@ -57,8 +58,9 @@ add_library(elbow_core STATIC
 )
 set_target_properties(elbow_core PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(elbow_core PUBLIC src)
-target_compile_definitions(elbow_core PUBLIC _POSIX_C_SOURCE=200809L ELBOW_VERSION="${PROJECT_VERSION}"
-  ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(elbow_core PUBLIC _POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700 ELBOW_VERSION="${PROJECT_VERSION}"
+  ELBOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ELBOW_ODE_VERSION="${ODE_VERSION}" ELBOW_ASSIMP_VERSION="${ASSIMP_VERSION}")
 target_link_libraries(elbow_core PUBLIC elbow_flags PkgConfig::ODE PkgConfig::ASSIMP PkgConfig::FYAML
   PkgConfig::PNG PkgConfig::OSMESA PkgConfig::PLPLOT m)
 

@@ -1,1 +1,105 @@
-int main(void) { return 0; }
+/* elbowsim command line: a thin driver over run.c (no physics here). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "errors.h"
+#include "run.h"
+
+#define MAX_OVERRIDES 256
+
+static void usage(FILE *f) {
+    fprintf(f,
+            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet]\n"
+            "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
+            "       elbowsim --version | --help\n"
+            "\n"
+            "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
+            "  check   validate the scene and its meshes without simulating\n"
+            "  --set   override one scene value, e.g. --set experiment.duration=2\n"
+            "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
+            "  --force replace an existing run folder of the same name\n"
+            "\n"
+            "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
+            "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
+}
+
+int main(int argc, char **argv) {
+    if (argc < 2) {
+        usage(stderr);
+        return ELBOW_EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "--version")) {
+        printf("elbowsim %s\n", ELBOW_VERSION);
+        return 0;
+    }
+    if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
+        fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
+        usage(stderr);
+        return ELBOW_EXIT_USAGE;
+    }
+    const char *scene = NULL;
+    const char *overrides[MAX_OVERRIDES];
+    int noverrides = 0, force = 0, quiet = 0;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+            const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
+            if (!v) {
+                fprintf(stderr, "elbowsim: --set needs key.path=value\n");
+                return ELBOW_EXIT_USAGE;
+            }
+            if (noverrides >= MAX_OVERRIDES) {
+                fprintf(stderr, "elbowsim: at most %d --set overrides\n", MAX_OVERRIDES);
+                return ELBOW_EXIT_USAGE;
+            }
+            overrides[noverrides++] = v;
+        } else if (!strcmp(a, "--force")) {
+            force = 1;
+        } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+            quiet = 1;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "elbowsim: unknown option '%s'\n", a);
+            usage(stderr);
+            return ELBOW_EXIT_USAGE;
+        } else if (!scene) {
+            scene = a;
+        } else {
+            fprintf(stderr, "elbowsim: one scene file at a time (got '%s' and '%s')\n", scene, a);
+            return ELBOW_EXIT_USAGE;
+        }
+    }
+    if (!scene) {
+        fprintf(stderr, "elbowsim: %s needs a scene file\n", cmd);
+        usage(stderr);
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    if (!strcmp(cmd, "check")) {
+        ElbowModel *m = calloc(1, sizeof *m);
+        if (!m) return ELBOW_EXIT_INTERNAL;
+        int rc = run_load_model(scene, overrides, noverrides, m, &err);
+        if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+        else {
+            for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
+            printf("elbowsim: %s is valid: %d bodies, %d loads\n", scene, m->nbodies, m->nloads);
+        }
+        model_free(m);
+        free(m);
+        return rc;
+    }
+    run_install_signal_handlers();
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1};
+    RunResult res;
+    int rc = run_scene(&opt, &res, &err);
+    if (rc) {
+        fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+        if (res.out_dir[0]) fprintf(stderr, "elbowsim: partial output kept in %s/ (metadata.yaml says why)\n", res.out_dir);
+    }
+    return rc;
+}

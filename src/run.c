@@ -1,2 +1,143 @@
-/* run: to be written */
-typedef int elbow_run_placeholder_;
+/* Run driver: scene -> model -> state -> step loop -> output. */
+#include "run.h"
+
+#include <math.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "output.h"
+#include "scene.h"
+#include "vec3.h"
+
+static volatile sig_atomic_t g_interrupted = 0; /* set by the signal handler only */
+
+static void on_signal(int sig) { g_interrupted = sig; }
+
+void run_install_signal_handlers(void) {
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+int run_interrupted(void) { return g_interrupted != 0; }
+
+double run_now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int run_load_model(const char *scene, const char *const *overrides, int noverrides,
+                   ElbowModel *m, ElbowError *err) {
+    model_init(m);
+    if (scene_load(scene, overrides, noverrides, m, err)) return err->code;
+    dInitODE2(0); /* mass properties go through ODE */
+    int rc = model_finalize(m, err);
+    dCloseODE();
+    return rc;
+}
+
+static void progress(const SimState *s, double duration, double t0) {
+    double wall = run_now_seconds() - t0;
+    fprintf(stderr, "\r  t = %7.2f / %.2f s  (%3.0f%%, %.1f s wall)", s->time, duration,
+            100.0 * s->time / duration, wall);
+    fflush(stderr);
+}
+
+int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
+    memset(res, 0, sizeof *res);
+    double t_setup = run_now_seconds();
+    ElbowModel *m = calloc(1, sizeof *m);
+    if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+    int rc = run_load_model(opt->scene_path, opt->overrides, opt->noverrides, m, err);
+    if (rc) {
+        model_free(m);
+        free(m);
+        return rc;
+    }
+    if (!opt->quiet)
+        for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
+    SimState *s = sim_create(m, err);
+    if (!s) {
+        model_free(m);
+        free(m);
+        return err->code ? err->code : ELBOW_EXIT_INTERNAL;
+    }
+    RunOutput out;
+    memset(&out, 0, sizeof out);
+    if (opt->write_output && output_open(&out, m, s, opt->force, err)) {
+        sim_destroy(s);
+        model_free(m);
+        free(m);
+        return err->code;
+    }
+    res->setup_seconds = run_now_seconds() - t_setup;
+    const ExperimentDef *x = &m->experiment;
+    long nsteps = (long)llround(x->duration / x->timestep);
+    int every = m->output.record_every;
+    int show_progress = !opt->quiet && isatty(STDERR_FILENO);
+    double t0 = run_now_seconds(), next_progress = t0 + 0.5;
+    const char *status = "complete";
+    char message[600] = "";
+    if (opt->write_output) output_row(&out, s);
+    for (long k = 0; k < nsteps; k++) {
+        if (run_interrupted()) {
+            status = "interrupted";
+            snprintf(message, sizeof message, "interrupted by signal at t = %.6f s (step %ld of %ld)",
+                     s->time, s->step, nsteps);
+            break;
+        }
+        if (sim_step(s)) {
+            status = "failed";
+            snprintf(message, sizeof message, "%s", s->fault_msg);
+            if (opt->write_output) output_row(&out, s); /* the faulty state, for diagnosis */
+            break;
+        }
+        res->max_residual = fmax(res->max_residual, fmax(s->residual_eq3, fmax(s->residual_eq4, s->residual_eq5)));
+        res->max_axial = fmax(res->max_axial, fabs(s->residual_eq6));
+        if (opt->write_output && (s->step % every == 0 || k + 1 == nsteps)) output_row(&out, s);
+        if (show_progress && (k & 1023) == 0) {
+            double now = run_now_seconds();
+            if (now >= next_progress) {
+                progress(s, x->duration, t0);
+                next_progress = now + 0.5;
+            }
+        }
+    }
+    if (show_progress) fprintf(stderr, "\r%70s\r", "");
+    res->wall_seconds = run_now_seconds() - t0;
+    res->steps = s->step;
+    res->sim_time = s->time;
+    res->final_flexion = s->flexion;
+    res->final_pronation = s->pronation;
+    if (opt->write_output) {
+        RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step};
+        if (output_finish(&out, m, s, &sum, opt->force, err) == 0)
+            snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
+        else
+            snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
+    }
+    if (err->code == 0) {
+        if (strcmp(status, "failed") == 0) elbow_fail(err, ELBOW_EXIT_SIM_FAULT, "simulation failed: %s", message);
+        else if (strcmp(status, "interrupted") == 0) elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "%s", message);
+    }
+    if (!opt->quiet && err->code == 0) {
+        printf("elbowsim: %s: %ld steps, %.3f s simulated in %.3f s wall (%.0f steps/s)\n",
+               opt->scene_path, s->step, s->time, res->wall_seconds,
+               res->wall_seconds > 0 ? (double)s->step / res->wall_seconds : 0.0);
+        printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
+               RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
+        if (res->out_dir[0]) printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml)\n", res->out_dir);
+    }
+    sim_destroy(s);
+    model_free(m);
+    free(m);
+    return err->code;
+}

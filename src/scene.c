@@ -1,2 +1,784 @@
-/* scene: to be written */
-typedef int elbow_scene_placeholder_;
+/* Scene tree -> ElbowModel: strict, schema-driven validation before anything reaches ODE.
+ *
+ * Every key is looked up in a fixed list; unknown keys get a did-you-mean; every value is
+ * type-, finiteness- and range-checked; names must refer to declared bodies. Messages read
+ *   scenes/x.yaml:12:7: model.bodies.ulna.density: expected a number in (0, 30000] kg/m^3, got "-5"
+ */
+#include "scene.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vec3.h"
+
+typedef struct {
+    ElbowError *err;
+    char path[512]; /* dotted key path of the mapping being read */
+} Walk;
+
+typedef struct {
+    double lo, hi;
+    int lo_open, hi_open; /* 1 = exclusive bound */
+    const char *unit;
+} Range;
+
+
+/* key path of a child for messages */
+static void child_path(const Walk *w, const char *key, char *out, size_t n) {
+    if (w->path[0]) snprintf(out, n, "%s.%s", w->path, key);
+    else snprintf(out, n, "%s", key);
+}
+
+static int fail_at(Walk *w, const SNode *n, const char *key, const char *fmt, const char *detail) {
+    char kp[600];
+    child_path(w, key, kp, sizeof kp);
+    char what[1200];
+    snprintf(what, sizeof what, fmt, detail ? detail : "");
+    return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s: %s", n->file, n->line, n->col, kp,
+                      what);
+}
+
+static SNode *take(const SNode *map, const char *key) {
+    SNode *n = stree_get(map, key);
+    if (n) n->used = 1;
+    return n;
+}
+
+/* every key of `map` must be in `allowed` */
+static int check_keys(Walk *w, const SNode *map, const char *const *allowed, int nallowed) {
+    for (const SNode *c = map->child; c; c = c->next) {
+        int ok = 0;
+        for (int i = 0; i < nallowed; i++)
+            if (strcmp(c->key, allowed[i]) == 0) ok = 1;
+        if (ok) continue;
+        const char *s = stree_suggest(c->key, allowed, nallowed);
+        char kp[600], list[800] = "";
+        child_path(w, c->key, kp, sizeof kp);
+        for (int i = 0; i < nallowed; i++) {
+            strncat(list, allowed[i], sizeof list - strlen(list) - 3);
+            if (i + 1 < nallowed) strncat(list, ", ", sizeof list - strlen(list) - 1);
+        }
+        if (s)
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE,
+                              "%s:%d:%d: %s: unknown key '%s' (did you mean '%s'?); expected one of: %s",
+                              c->file, c->key_line, c->key_col, kp, c->key, s, list);
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE,
+                          "%s:%d:%d: %s: unknown key '%s'; expected one of: %s", c->file,
+                          c->key_line, c->key_col, kp, c->key, list);
+    }
+    return 0;
+}
+#define CHECK_KEYS(w, map, arr) check_keys((w), (map), (arr), (int)(sizeof(arr) / sizeof((arr)[0])))
+
+static const char *kind_name(const SNode *n) {
+    if (n->kind == SN_MAP) return "a mapping";
+    if (n->kind == SN_SEQ) return "a list";
+    return n->quoted ? "a string" : "a scalar";
+}
+
+static void range_text(const Range *r, char *out, size_t n) {
+    char lo[32], hi[32];
+    snprintf(lo, sizeof lo, "%g", r->lo);
+    snprintf(hi, sizeof hi, "%g", r->hi);
+    if (r->lo <= -1e299 && r->hi >= 1e299) snprintf(out, n, "a finite number%s%s", r->unit[0] ? " in " : "", r->unit);
+    else snprintf(out, n, "a number in %s%s, %s%s%s%s", r->lo_open ? "(" : "[", r->lo <= -1e299 ? "-inf" : lo,
+                  r->hi >= 1e299 ? "inf" : hi, r->hi_open ? ")" : "]", r->unit[0] ? " " : "", r->unit);
+}
+
+/* parses a scalar node as a finite double in range; key names it in messages */
+static int scalar_number(Walk *w, const SNode *n, const char *key, const Range *r, double *out) {
+    char expect[160];
+    range_text(r, expect, sizeof expect);
+    if (n->kind != SN_SCALAR || n->quoted) {
+        char d[300];
+        snprintf(d, sizeof d, "expected %s, got %s", expect, kind_name(n));
+        return fail_at(w, n, key, "%s", d);
+    }
+    const char *s = n->text;
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    int bad = (end == s) || errno == ERANGE;
+    while (end && *end && isspace((unsigned char)*end)) end++;
+    if (end && *end) bad = 1;
+    /* YAML spellings of infinity and NaN, and strtod's */
+    int nonfinite = 0;
+    if (!strcmp(s, ".inf") || !strcmp(s, "-.inf") || !strcmp(s, "+.inf") || !strcmp(s, ".Inf") ||
+        !strcmp(s, ".nan") || !strcmp(s, ".NaN") || !strcmp(s, ".NAN") || !strcmp(s, "-.Inf"))
+        nonfinite = 1;
+    if (!bad && !isfinite(v)) nonfinite = 1;
+    if (nonfinite) {
+        char d[300];
+        snprintf(d, sizeof d, "expected %s, got the non-finite value \"%.40s\"", expect, s);
+        return fail_at(w, n, key, "%s", d);
+    }
+    if (bad) {
+        char d[300];
+        snprintf(d, sizeof d, "expected %s, got \"%.60s\"", expect, s);
+        return fail_at(w, n, key, "%s", d);
+    }
+    int below = r->lo_open ? !(v > r->lo) : !(v >= r->lo);
+    int above = r->hi_open ? !(v < r->hi) : !(v <= r->hi);
+    if (below || above) {
+        char d[300];
+        snprintf(d, sizeof d, "expected %s, got %g (out of range)", expect, v);
+        return fail_at(w, n, key, "%s", d);
+    }
+    *out = v;
+    return 0;
+}
+
+/* optional number: absent leaves *out unchanged */
+static int get_number(Walk *w, const SNode *map, const char *key, Range r, double *out) {
+    SNode *n = take(map, key);
+    if (!n) return 0;
+    return scalar_number(w, n, key, &r, out);
+}
+
+static int get_int(Walk *w, const SNode *map, const char *key, int lo, int hi, int *out) {
+    SNode *n = take(map, key);
+    if (!n) return 0;
+    Range r = {lo, hi, 0, 0, ""};
+    double v;
+    if (scalar_number(w, n, key, &r, &v)) return w->err->code;
+    if (v != floor(v)) return fail_at(w, n, key, "expected a whole number, got %s", n->text);
+    *out = (int)v;
+    return 0;
+}
+
+/* a list of exactly `count` numbers */
+static int get_vec(Walk *w, const SNode *map, const char *key, int count, Range r, double *out,
+                   int *present) {
+    SNode *n = take(map, key);
+    if (present) *present = n != NULL;
+    if (!n) return 0;
+    if (n->kind != SN_SEQ || stree_count(n) != count) {
+        char d[200];
+        snprintf(d, sizeof d, "expected a list of %d numbers%s%s, e.g. [%s], got %s", count,
+                 r.unit[0] ? " in " : "", r.unit,
+                 count == 2 ? "0, 1" : count == 3 ? "0, 0, 0" : "...",
+                 n->kind == SN_SEQ ? "a list of another length" : kind_name(n));
+        return fail_at(w, n, key, "%s", d);
+    }
+    int i = 0;
+    for (SNode *c = n->child; c; c = c->next, i++) {
+        char sub[96];
+        snprintf(sub, sizeof sub, "%s[%d]", key, i);
+        if (scalar_number(w, c, sub, &r, &out[i])) return w->err->code;
+    }
+    return 0;
+}
+
+static int get_string(Walk *w, const SNode *map, const char *key, char *out, size_t n,
+                      int *present) {
+    SNode *s = take(map, key);
+    if (present) *present = s != NULL;
+    if (!s) return 0;
+    if (s->kind != SN_SCALAR || !s->text[0])
+        return fail_at(w, s, key, "expected a non-empty string, got %s", kind_name(s));
+    if (strlen(s->text) >= n) return fail_at(w, s, key, "string too long (%s)", "limit exceeded");
+    snprintf(out, n, "%s", s->text);
+    return 0;
+}
+
+static int get_enum(Walk *w, const SNode *map, const char *key, const char *const *names, int nnames,
+                    int *out) {
+    SNode *s = take(map, key);
+    if (!s) return 0;
+    char list[400] = "";
+    for (int i = 0; i < nnames; i++) {
+        strncat(list, names[i], sizeof list - strlen(list) - 3);
+        if (i + 1 < nnames) strncat(list, ", ", sizeof list - strlen(list) - 1);
+    }
+    if (s->kind == SN_SCALAR)
+        for (int i = 0; i < nnames; i++)
+            if (strcmp(s->text, names[i]) == 0) {
+                *out = i;
+                return 0;
+            }
+    char d[700];
+    const char *sug = s->kind == SN_SCALAR ? stree_suggest(s->text, names, nnames) : NULL;
+    if (sug)
+        snprintf(d, sizeof d, "expected one of %s, got \"%.60s\" (did you mean '%s'?)", list, s->text, sug);
+    else
+        snprintf(d, sizeof d, "expected one of %s, got %s%.60s%s", list,
+                 s->kind == SN_SCALAR ? "\"" : "", s->kind == SN_SCALAR ? s->text : kind_name(s),
+                 s->kind == SN_SCALAR ? "\"" : "");
+    return fail_at(w, s, key, "%s", d);
+}
+
+/* a mapping child (absent = NULL and no error) */
+static int get_map(Walk *w, const SNode *map, const char *key, SNode **out) {
+    SNode *n = take(map, key);
+    *out = NULL;
+    if (!n) return 0;
+    if (n->kind != SN_MAP) return fail_at(w, n, key, "expected a mapping of keys, got %s", kind_name(n));
+    *out = n;
+    return 0;
+}
+
+static void push(Walk *w, const char *key, char *saved, size_t n) {
+    snprintf(saved, n, "%s", w->path);
+    char np[512];
+    child_path(w, key, np, sizeof np);
+    snprintf(w->path, sizeof w->path, "%s", np);
+}
+static void pop(Walk *w, const char *saved) { snprintf(w->path, sizeof w->path, "%s", saved); }
+
+/* a reference to a body by name; reports unknown names with a suggestion */
+static int get_body_ref(Walk *w, const ElbowModel *m, const SNode *map, const char *key, int required,
+                        int *out) {
+    SNode *s = take(map, key);
+    if (!s) {
+        if (!required) return 0;
+        char kp[600];
+        child_path(w, key, kp, sizeof kp);
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s: missing required key (a body name)",
+                          map->file, map->line, map->col, kp);
+    }
+    if (s->kind != SN_SCALAR) return fail_at(w, s, key, "expected a body name, got %s", kind_name(s));
+    int i = model_find_body(m, s->text);
+    if (i >= 0) {
+        *out = i;
+        return 0;
+    }
+    const char *names[ELBOW_MAX_BODIES];
+    char list[ELBOW_MAX_BODIES * (ELBOW_NAME_MAX + 2)] = "";
+    for (int k = 0; k < m->nbodies; k++) {
+        names[k] = m->bodies[k].name;
+        strcat(list, m->bodies[k].name);
+        if (k + 1 < m->nbodies) strcat(list, ", ");
+    }
+    const char *sug = stree_suggest(s->text, names, m->nbodies);
+    char d[1400];
+    if (sug) snprintf(d, sizeof d, "unknown body '%.60s' (did you mean '%s'?); bodies are: %s", s->text, sug, list);
+    else snprintf(d, sizeof d, "unknown body '%.60s'; bodies are: %s", s->text, list[0] ? list : "(none declared)");
+    return fail_at(w, s, key, "%s", d);
+}
+
+static int valid_name(const char *s) {
+    if (!s[0] || strlen(s) >= ELBOW_NAME_MAX) return 0;
+    for (const char *p = s; *p; p++)
+        if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-' || *p == '.')) return 0;
+    return strcmp(s, ".") && strcmp(s, "..");
+}
+
+static void dir_of(const char *path, char *out, size_t n) {
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(out, n, ".");
+    else snprintf(out, n, "%.*s", (int)(slash - path), path);
+}
+
+/* ------------------------------------------------------------------- sections --- */
+
+static int read_body(Walk *w, ElbowModel *m, SNode *bn, int index, SNode **weld_nodes) {
+    static const char *const keys[] = {"mesh", "scale", "translation", "rotation_deg", "density",
+                                       "mass", "com", "inertia", "weld_to", "color"};
+    BodyDef *b = &m->bodies[index];
+    if (bn->kind != SN_MAP) return fail_at(w, bn, "", "expected a mapping of body keys, got %s", kind_name(bn));
+    if (CHECK_KEYS(w, bn, keys)) return w->err->code;
+    SNode *mesh = take(bn, "mesh");
+    if (mesh) {
+        if (mesh->kind != SN_SCALAR || !mesh->text[0])
+            return fail_at(w, mesh, "mesh", "expected a mesh file name, got %s", kind_name(mesh));
+        char dir[ELBOW_PATH_MAX];
+        dir_of(mesh->file, dir, sizeof dir);
+        if (mesh->text[0] == '/' || strncmp(mesh->file, "--set", 5) == 0)
+            snprintf(b->mesh_path, sizeof b->mesh_path, "%s", mesh->text);
+        else if ((size_t)snprintf(b->mesh_path, sizeof b->mesh_path, "%s/%s", dir, mesh->text) >= sizeof b->mesh_path)
+            return fail_at(w, mesh, "mesh", "path too long%s", "");
+        FILE *f = fopen(b->mesh_path, "rb");
+        if (!f) {
+            char kp[600];
+            child_path(w, "mesh", kp, sizeof kp);
+            return elbow_fail(w->err, ELBOW_EXIT_MESH,
+                              "%s:%d:%d: %s: mesh file '%s' not found (looked for %s, relative to "
+                              "the scene file that names it)",
+                              mesh->file, mesh->line, mesh->col, kp, mesh->text, b->mesh_path);
+        }
+        fclose(f);
+    }
+    if (get_number(w, bn, "scale", (Range){0, 1e3, 1, 0, "(file units -> m)"}, &b->placement.scale)) return w->err->code;
+    if (get_vec(w, bn, "translation", 3, (Range){-100, 100, 0, 0, "m"}, b->placement.translation, NULL)) return w->err->code;
+    if (get_vec(w, bn, "rotation_deg", 3, (Range){-360, 360, 0, 0, "deg"}, b->placement.rotation_deg, NULL)) return w->err->code;
+    int has_density = stree_get(bn, "density") != NULL, has_mass = stree_get(bn, "mass") != NULL;
+    int has_com, has_inertia;
+    if (get_number(w, bn, "density", (Range){0, 30000, 1, 0, "kg/m^3"}, &b->density)) return w->err->code;
+    if (get_number(w, bn, "mass", (Range){0, 1000, 1, 0, "kg"}, &b->mass)) return w->err->code;
+    if (get_vec(w, bn, "com", 3, (Range){-100, 100, 0, 0, "m"}, b->com, &has_com)) return w->err->code;
+    if (get_vec(w, bn, "inertia", 6, (Range){-1e3, 1e3, 0, 0, "kg m^2"}, b->inertia, &has_inertia)) return w->err->code;
+    if (get_vec(w, bn, "color", 3, (Range){0, 1, 0, 0, ""}, b->color, NULL)) return w->err->code;
+    SNode *weld = take(bn, "weld_to");
+    weld_nodes[index] = weld;
+    if (has_density && has_mass)
+        return fail_at(w, stree_get(bn, "mass"), "mass",
+                       "give either density (mass from the mesh volume) or mass, not both%s", "");
+    if (has_inertia || has_com) {
+        if (!has_mass || !has_com || !has_inertia)
+            return fail_at(w, bn, "", "explicit mass properties need all of mass, com and inertia [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]%s", "");
+        b->mass_source = MASS_EXPLICIT;
+    } else if (has_mass) {
+        b->mass_source = MASS_FROM_MESH_SCALED;
+    } else if (has_density) {
+        b->mass_source = MASS_FROM_DENSITY;
+    } else {
+        return fail_at(w, bn, "", "missing mass: give density [kg/m^3] (mass from the mesh), mass [kg] "
+                                  "(mesh shape scaled to that mass), or mass + com + inertia%s", "");
+    }
+    if (b->mass_source != MASS_EXPLICIT && !b->mesh_path[0])
+        return fail_at(w, bn, "", "mass from %s needs a mesh: add mesh: <file>", has_mass ? "mass alone" : "density");
+    return 0;
+}
+
+static int read_bodies(Walk *w, ElbowModel *m, SNode *model) {
+    SNode *bodies;
+    if (get_map(w, model, "bodies", &bodies)) return w->err->code;
+    if (!bodies || !bodies->child)
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: model.bodies: missing required key (the bones: humerus, ulna, radius, ...)",
+                          model->file, model->line, model->col);
+    char saved[512];
+    push(w, "bodies", saved, sizeof saved);
+    SNode *weld_nodes[ELBOW_MAX_BODIES] = {0};
+    /* names first, so that weld_to may refer to any body */
+    for (SNode *c = bodies->child; c; c = c->next) {
+        if (m->nbodies >= ELBOW_MAX_BODIES)
+            return fail_at(w, c, c->key, "too many bodies (at most %s)", "16");
+        if (!valid_name(c->key))
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s.%s: body names use letters, digits, '_', '-', '.'",
+                              c->file, c->key_line, c->key_col, w->path, c->key);
+        BodyDef *b = &m->bodies[m->nbodies++];
+        snprintf(b->name, sizeof b->name, "%s", c->key);
+    }
+    int i = 0;
+    for (SNode *c = bodies->child; c; c = c->next, i++) {
+        char s2[512];
+        push(w, c->key, s2, sizeof s2);
+        if (read_body(w, m, c, i, weld_nodes)) return w->err->code;
+        if (weld_nodes[i]) {
+            if (get_body_ref(w, m, c, "weld_to", 1, &m->bodies[i].weld_to)) return w->err->code;
+            if (m->bodies[i].weld_to == i)
+                return fail_at(w, weld_nodes[i], "weld_to", "a body cannot be welded to itself%s", "");
+        }
+        pop(w, s2);
+    }
+    /* weld chains must end in an unwelded body (no cycles) */
+    for (int k = 0; k < m->nbodies; k++) {
+        int j = k, steps = 0;
+        while (m->bodies[j].weld_to >= 0 && steps <= m->nbodies) {
+            j = m->bodies[j].weld_to;
+            steps++;
+        }
+        if (steps > m->nbodies) {
+            char s2[512];
+            push(w, m->bodies[k].name, s2, sizeof s2);
+            return fail_at(w, weld_nodes[k], "weld_to", "weld_to forms a cycle of bodies%s", "");
+        }
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_elbow(Walk *w, ElbowModel *m, SNode *model) {
+    static const char *const keys[] = {"humerus", "ulna", "radius", "humeroulnar", "trochlea",
+                                       "capitulum", "druj", "mesh_pronation_deg", "flexion_limits_deg",
+                                       "pronation_limits_deg", "flexion_damping", "pronation_damping",
+                                       "humerus_translation", "humerus_rotation_deg"};
+    static const char *const kinds[] = {"ball_amotor", "hinge"};
+    SNode *e;
+    if (get_map(w, model, "elbow", &e)) return w->err->code;
+    if (!e)
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: model.elbow: missing required key (joint centres and roles)",
+                          model->file, model->line, model->col);
+    char saved[512];
+    push(w, "elbow", saved, sizeof saved);
+    ElbowDef *d = &m->elbow;
+    if (CHECK_KEYS(w, e, keys)) return w->err->code;
+    if (get_body_ref(w, m, e, "humerus", 1, &d->humerus)) return w->err->code;
+    if (get_body_ref(w, m, e, "ulna", 1, &d->ulna)) return w->err->code;
+    if (get_body_ref(w, m, e, "radius", 1, &d->radius)) return w->err->code;
+    if (d->humerus == d->ulna || d->humerus == d->radius || d->ulna == d->radius)
+        return fail_at(w, e, "", "humerus, ulna and radius must be three different bodies%s", "");
+    const int roles[3] = {d->humerus, d->ulna, d->radius};
+    for (int r = 0; r < 3; r++)
+        if (m->bodies[roles[r]].weld_to >= 0)
+            return fail_at(w, e, "", "the humerus, ulna and radius bodies cannot be welded to another body (%s is)",
+                           m->bodies[roles[r]].name);
+    int kind = (int)d->humeroulnar;
+    if (get_enum(w, e, "humeroulnar", kinds, 2, &kind)) return w->err->code;
+    d->humeroulnar = (HumeroulnarKind)kind;
+    int present;
+    const Range pos = {-10, 10, 0, 0, "m"};
+    if (get_vec(w, e, "trochlea", 3, pos, d->trochlea, &present)) return w->err->code;
+    if (!present) return fail_at(w, e, "trochlea", "missing required key: the trochlea centre [x, y, z] in m%s", "");
+    if (get_vec(w, e, "capitulum", 3, pos, d->capitulum, &present)) return w->err->code;
+    if (!present) return fail_at(w, e, "capitulum", "missing required key: the capitulum centre [x, y, z] in m%s", "");
+    if (get_vec(w, e, "druj", 3, pos, d->druj, &present)) return w->err->code;
+    if (!present) return fail_at(w, e, "druj", "missing required key: the distal radioulnar joint centre [x, y, z] in m%s", "");
+    double deg = RAD2DEG(d->mesh_pronation);
+    if (get_number(w, e, "mesh_pronation_deg", (Range){-180, 180, 0, 0, "deg"}, &deg)) return w->err->code;
+    d->mesh_pronation = DEG2RAD(deg);
+    double lim[2] = {RAD2DEG(d->flexion_min), RAD2DEG(d->flexion_max)};
+    SNode *ln = stree_get(e, "flexion_limits_deg");
+    if (get_vec(w, e, "flexion_limits_deg", 2, (Range){-90, 180, 0, 0, "deg"}, lim, NULL)) return w->err->code;
+    if (!(lim[0] < lim[1])) return fail_at(w, ln, "flexion_limits_deg", "the lower limit must be below the upper limit%s", "");
+    d->flexion_min = DEG2RAD(lim[0]);
+    d->flexion_max = DEG2RAD(lim[1]);
+    lim[0] = RAD2DEG(d->pronation_min);
+    lim[1] = RAD2DEG(d->pronation_max);
+    ln = stree_get(e, "pronation_limits_deg");
+    if (get_vec(w, e, "pronation_limits_deg", 2, (Range){-180, 180, 0, 0, "deg"}, lim, NULL)) return w->err->code;
+    if (!(lim[0] < lim[1])) return fail_at(w, ln, "pronation_limits_deg", "the lower limit must be below the upper limit%s", "");
+    d->pronation_min = DEG2RAD(lim[0]);
+    d->pronation_max = DEG2RAD(lim[1]);
+    if (get_number(w, e, "flexion_damping", (Range){0, 1e3, 0, 0, "N m s/rad"}, &d->flexion_damping)) return w->err->code;
+    if (get_number(w, e, "pronation_damping", (Range){0, 1e3, 0, 0, "N m s/rad"}, &d->pronation_damping)) return w->err->code;
+    if (get_vec(w, e, "humerus_translation", 3, (Range){-100, 100, 0, 0, "m"}, d->humerus_translation, NULL)) return w->err->code;
+    double rot[3] = {0, 0, 0};
+    if (get_vec(w, e, "humerus_rotation_deg", 3, (Range){-360, 360, 0, 0, "deg"}, rot, NULL)) return w->err->code;
+    m3_from_xyz_body(d->humerus_rotation, DEG2RAD(rot[0]), DEG2RAD(rot[1]), DEG2RAD(rot[2]));
+    pop(w, saved);
+    return 0;
+}
+
+static int read_loads(Walk *w, ElbowModel *m, SNode *exp) {
+    static const char *const keys[] = {"body", "point", "force", "weight_kg", "profile", "start",
+                                       "end", "ramp_time", "table"};
+    static const char *const profiles[] = {"constant", "step", "ramp", "table"};
+    SNode *loads;
+    if (get_map(w, exp, "loads", &loads)) return w->err->code;
+    if (!loads) return 0;
+    char saved[512];
+    push(w, "loads", saved, sizeof saved);
+    for (SNode *c = loads->child; c; c = c->next) {
+        if (m->nloads >= ELBOW_MAX_LOADS) return fail_at(w, c, c->key, "too many loads (at most %s)", "32");
+        if (!valid_name(c->key))
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s.%s: load names use letters, digits, '_', '-', '.'",
+                              c->file, c->key_line, c->key_col, w->path, c->key);
+        LoadDef *l = &m->loads[m->nloads++];
+        memset(l, 0, sizeof *l);
+        snprintf(l->name, sizeof l->name, "%s", c->key);
+        l->end = INFINITY;
+        char s2[512];
+        push(w, c->key, s2, sizeof s2);
+        if (c->kind != SN_MAP) return fail_at(w, c, "", "expected a mapping of load keys, got %s", kind_name(c));
+        if (CHECK_KEYS(w, c, keys)) return w->err->code;
+        if (get_body_ref(w, m, c, "body", 1, &l->body)) return w->err->code;
+        int present;
+        if (get_vec(w, c, "point", 3, (Range){-10, 10, 0, 0, "m"}, l->point, &present)) return w->err->code;
+        if (!present) return fail_at(w, c, "point", "missing required key: the application point [x, y, z] in m, in the body's reference frame%s", "");
+        int has_force, has_weight = stree_get(c, "weight_kg") != NULL;
+        if (get_vec(w, c, "force", 3, (Range){-1e5, 1e5, 0, 0, "N"}, l->force, &has_force)) return w->err->code;
+        double wkg = 0;
+        if (get_number(w, c, "weight_kg", (Range){0, 1e4, 0, 0, "kg"}, &wkg)) return w->err->code;
+        if (has_force && has_weight) return fail_at(w, stree_get(c, "weight_kg"), "weight_kg", "give force [N] or weight_kg, not both%s", "");
+        if (has_weight) v3_scale(l->force, m->experiment.gravity, wkg); /* gravity read before loads */
+        int prof = LOAD_CONSTANT;
+        if (get_enum(w, c, "profile", profiles, 4, &prof)) return w->err->code;
+        l->profile = (LoadProfile)prof;
+        if (get_number(w, c, "start", (Range){0, 1e6, 0, 0, "s"}, &l->start)) return w->err->code;
+        double end = 1e300;
+        SNode *endn = stree_get(c, "end");
+        if (get_number(w, c, "end", (Range){0, 1e6, 0, 0, "s"}, &end)) return w->err->code;
+        if (endn) l->end = end;
+        if (endn && !(l->end > l->start))
+            return fail_at(w, endn, "end", "the load must end after it starts (end > start)%s", "");
+        if (get_number(w, c, "ramp_time", (Range){0, 1e6, 1, 0, "s"}, &l->ramp_time)) return w->err->code;
+        SNode *tab = take(c, "table");
+        if (l->profile == LOAD_RAMP && l->ramp_time <= 0)
+            return fail_at(w, c, "ramp_time", "profile ramp needs ramp_time > 0 [s]%s", "");
+        if (l->profile == LOAD_TABLE) {
+            if (!tab || tab->kind != SN_SEQ || stree_count(tab) < 1)
+                return fail_at(w, tab ? tab : c, "table", "profile table needs table: [[t, fx, fy, fz], ...] with t in s and force in N%s", "");
+            l->ntable = stree_count(tab);
+            l->table = calloc((size_t)l->ntable * 4, sizeof(double));
+            if (!l->table) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+            int r = 0;
+            for (SNode *row = tab->child; row; row = row->next, r++) {
+                char rk[64];
+                snprintf(rk, sizeof rk, "table[%d]", r);
+                if (row->kind != SN_SEQ || stree_count(row) != 4)
+                    return fail_at(w, row, rk, "expected a row [t, fx, fy, fz] (s, N), got %s", kind_name(row));
+                int k = 0;
+                for (SNode *v = row->child; v; v = v->next, k++) {
+                    Range rr = k == 0 ? (Range){0, 1e6, 0, 0, "s"} : (Range){-1e5, 1e5, 0, 0, "N"};
+                    if (scalar_number(w, v, rk, &rr, &l->table[r * 4 + k])) return w->err->code;
+                }
+                if (r > 0 && !(l->table[r * 4] > l->table[(r - 1) * 4]))
+                    return fail_at(w, row, rk, "table times must increase strictly%s", "");
+            }
+        } else if (tab) {
+            return fail_at(w, tab, "table", "table is only used with profile: table%s", "");
+        } else if (!has_force && !has_weight) {
+            return fail_at(w, c, "force", "missing required key: force [fx, fy, fz] in N (world frame), or weight_kg%s", "");
+        }
+        pop(w, s2);
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_experiment(Walk *w, ElbowModel *m, SNode *root) {
+    static const char *const keys[] = {"duration", "timestep", "gravity", "initial", "lock", "loads", "solver"};
+    static const char *const ikeys[] = {"flexion_deg", "pronation_deg", "flexion_velocity_deg_s", "pronation_velocity_deg_s"};
+    static const char *const lkeys[] = {"flexion_deg", "pronation_deg"};
+    static const char *const skeys[] = {"erp", "cfm"};
+    ExperimentDef *x = &m->experiment;
+    SNode *e;
+    if (get_map(w, root, "experiment", &e)) return w->err->code;
+    if (!e) return 0;
+    char saved[512];
+    push(w, "experiment", saved, sizeof saved);
+    if (CHECK_KEYS(w, e, keys)) return w->err->code;
+    if (get_number(w, e, "duration", (Range){0, 1e6, 1, 0, "s"}, &x->duration)) return w->err->code;
+    if (get_number(w, e, "timestep", (Range){1e-6, 0.01, 0, 0, "s"}, &x->timestep)) return w->err->code;
+    if (x->timestep > x->duration)
+        return fail_at(w, stree_get(e, "timestep") ? stree_get(e, "timestep") : e, "timestep",
+                       "the time step must not exceed the duration%s", "");
+    if (get_vec(w, e, "gravity", 3, (Range){-1000, 1000, 0, 0, "m/s^2"}, x->gravity, NULL)) return w->err->code;
+    SNode *sub;
+    if (get_map(w, e, "initial", &sub)) return w->err->code;
+    if (sub) {
+        char s2[512];
+        push(w, "initial", s2, sizeof s2);
+        if (CHECK_KEYS(w, sub, ikeys)) return w->err->code;
+        double v[4] = {RAD2DEG(x->initial_flexion), RAD2DEG(x->initial_pronation),
+                       RAD2DEG(x->initial_flexion_velocity), RAD2DEG(x->initial_pronation_velocity)};
+        if (get_number(w, sub, "flexion_deg", (Range){-90, 180, 0, 0, "deg"}, &v[0])) return w->err->code;
+        if (get_number(w, sub, "pronation_deg", (Range){-180, 180, 0, 0, "deg"}, &v[1])) return w->err->code;
+        if (get_number(w, sub, "flexion_velocity_deg_s", (Range){-1e4, 1e4, 0, 0, "deg/s"}, &v[2])) return w->err->code;
+        if (get_number(w, sub, "pronation_velocity_deg_s", (Range){-1e4, 1e4, 0, 0, "deg/s"}, &v[3])) return w->err->code;
+        x->initial_flexion = DEG2RAD(v[0]);
+        x->initial_pronation = DEG2RAD(v[1]);
+        x->initial_flexion_velocity = DEG2RAD(v[2]);
+        x->initial_pronation_velocity = DEG2RAD(v[3]);
+        pop(w, s2);
+    }
+    if (get_map(w, e, "lock", &sub)) return w->err->code;
+    if (sub) {
+        char s2[512];
+        push(w, "lock", s2, sizeof s2);
+        if (CHECK_KEYS(w, sub, lkeys)) return w->err->code;
+        double v;
+        SNode *n;
+        if ((n = stree_get(sub, "flexion_deg"))) {
+            if (get_number(w, sub, "flexion_deg", (Range){-90, 180, 0, 0, "deg"}, &v)) return w->err->code;
+            x->lock_flexion = 1;
+            x->lock_flexion_value = DEG2RAD(v);
+        }
+        if ((n = stree_get(sub, "pronation_deg"))) {
+            if (get_number(w, sub, "pronation_deg", (Range){-180, 180, 0, 0, "deg"}, &v)) return w->err->code;
+            x->lock_pronation = 1;
+            x->lock_pronation_value = DEG2RAD(v);
+        }
+        pop(w, s2);
+    }
+    if (get_map(w, e, "solver", &sub)) return w->err->code;
+    if (sub) {
+        char s2[512];
+        push(w, "solver", s2, sizeof s2);
+        if (CHECK_KEYS(w, sub, skeys)) return w->err->code;
+        if (get_number(w, sub, "erp", (Range){0, 1, 1, 0, ""}, &x->erp)) return w->err->code;
+        if (get_number(w, sub, "cfm", (Range){0, 1, 0, 0, ""}, &x->cfm)) return w->err->code;
+        pop(w, s2);
+    }
+    if (read_loads(w, m, e)) return w->err->code;
+    pop(w, saved);
+    return 0;
+}
+
+static int read_output(Walk *w, ElbowModel *m, SNode *root) {
+    static const char *const keys[] = {"root", "name", "record_every"};
+    SNode *o;
+    if (get_map(w, root, "output", &o)) return w->err->code;
+    if (!o) return 0;
+    char saved[512];
+    push(w, "output", saved, sizeof saved);
+    if (CHECK_KEYS(w, o, keys)) return w->err->code;
+    if (get_string(w, o, "root", m->output.root, sizeof m->output.root, NULL)) return w->err->code;
+    SNode *nn = stree_get(o, "name");
+    if (get_string(w, o, "name", m->output.name, sizeof m->output.name, NULL)) return w->err->code;
+    if (nn && !valid_name(m->output.name))
+        return fail_at(w, nn, "name", "expected a folder name of letters, digits, '_', '-', '.' (no '/'), got \"%s\"", nn->text);
+    if (get_int(w, o, "record_every", 1, 1000000000, &m->output.record_every)) return w->err->code;
+    pop(w, saved);
+    return 0;
+}
+
+/* checks that make sense only once everything is read */
+static int cross_checks(Walk *w, ElbowModel *m, SNode *root) {
+    ExperimentDef *x = &m->experiment;
+    ElbowDef *d = &m->elbow;
+    SNode *exp = stree_get(root, "experiment");
+    SNode *ini = exp ? stree_get(exp, "initial") : NULL;
+    SNode *at = ini ? ini : (exp ? exp : root);
+    const char *keypath = ini ? "experiment.initial" : "experiment";
+    if (x->initial_flexion < d->flexion_min - 1e-9 || x->initial_flexion > d->flexion_max + 1e-9)
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE,
+                          "%s:%d:%d: %s.flexion_deg: %g deg is outside the flexion limits [%g, %g] deg (model.elbow.flexion_limits_deg)",
+                          at->file, at->line, at->col, keypath, RAD2DEG(x->initial_flexion),
+                          RAD2DEG(d->flexion_min), RAD2DEG(d->flexion_max));
+    if (x->initial_pronation < d->pronation_min - 1e-9 || x->initial_pronation > d->pronation_max + 1e-9)
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE,
+                          "%s:%d:%d: %s.pronation_deg: %g deg is outside the pronation limits [%g, %g] deg (model.elbow.pronation_limits_deg)",
+                          at->file, at->line, at->col, keypath, RAD2DEG(x->initial_pronation),
+                          RAD2DEG(d->pronation_min), RAD2DEG(d->pronation_max));
+    if (x->lock_flexion && (x->lock_flexion_value < d->flexion_min - 1e-9 || x->lock_flexion_value > d->flexion_max + 1e-9))
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: experiment.lock.flexion_deg: outside the flexion limits",
+                          at->file, at->line, at->col);
+    if (x->lock_pronation && (x->lock_pronation_value < d->pronation_min - 1e-9 || x->lock_pronation_value > d->pronation_max + 1e-9))
+        return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: experiment.lock.pronation_deg: outside the pronation limits",
+                          at->file, at->line, at->col);
+    return 0;
+}
+
+int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowError *err) {
+    static const char *const rkeys[] = {"model", "experiment", "output"};
+    static const char *const mkeys[] = {"bodies", "elbow"};
+    Walk w;
+    memset(&w, 0, sizeof w);
+    w.err = err;
+    snprintf(m->scene_path, sizeof m->scene_path, "%s", scene_path);
+    if (!root || root->kind != SN_MAP)
+        return elbow_fail(err, ELBOW_EXIT_SCENE, "%s:1:1: a scene file must be a mapping with model:, experiment:, output:", scene_path);
+    if (CHECK_KEYS(&w, root, rkeys)) return err->code;
+    SNode *model;
+    if (get_map(&w, root, "model", &model)) return err->code;
+    if (!model)
+        return elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: model: missing required key (bodies and elbow; or include: a model file)",
+                          root->file, root->line, root->col);
+    char saved[512];
+    push(&w, "model", saved, sizeof saved);
+    if (CHECK_KEYS(&w, model, mkeys)) return err->code;
+    if (read_bodies(&w, m, model)) return err->code;
+    if (read_elbow(&w, m, model)) return err->code;
+    pop(&w, saved);
+    /* gravity before loads (weight_kg uses it): read_experiment reads gravity first */
+    if (read_experiment(&w, m, root)) return err->code;
+    if (read_output(&w, m, root)) return err->code;
+    if (cross_checks(&w, m, root)) return err->code;
+    if (!m->output.name[0]) {
+        const char *base = strrchr(scene_path, '/');
+        base = base ? base + 1 : scene_path;
+        snprintf(m->output.name, sizeof m->output.name, "%.*s", (int)strcspn(base, "."), base);
+        if (!valid_name(m->output.name)) snprintf(m->output.name, sizeof m->output.name, "run");
+    }
+    return 0;
+}
+
+int scene_load(const char *path, const char *const *overrides, int noverrides, ElbowModel *m,
+               ElbowError *err) {
+    SNode *root = stree_load(path, err);
+    if (!root) return err->code ? err->code : ELBOW_EXIT_SCENE;
+    for (int i = 0; i < noverrides; i++) {
+        if (stree_set(root, overrides[i], err)) {
+            stree_free(root);
+            return err->code;
+        }
+    }
+    int rc = scene_from_tree(root, path, m, err);
+    stree_free(root);
+    return rc;
+}
+
+/* ------------------------------------------------------------- resolved scene --- */
+
+static void wvec(FILE *f, const double *v, int n, double scale) {
+    fputc('[', f);
+    for (int i = 0; i < n; i++) fprintf(f, "%s%.17g", i ? ", " : "", v[i] * scale);
+    fputc(']', f);
+}
+
+int scene_write_resolved(const ElbowModel *m, FILE *f) {
+    static const char *const kinds[] = {"ball_amotor", "hinge"};
+    static const char *const profiles[] = {"constant", "step", "ramp", "table"};
+    fprintf(f, "# fully resolved scene written by elbowsim %s from %s\n", ELBOW_VERSION, m->scene_path);
+    fprintf(f, "# every key with its value in effect; mesh paths as resolved\nmodel:\n  bodies:\n");
+    for (int i = 0; i < m->nbodies; i++) {
+        const BodyDef *b = &m->bodies[i];
+        fprintf(f, "    %s:\n", b->name);
+        if (b->mesh_path[0]) {
+            char real[PATH_MAX];
+            fprintf(f, "      mesh: \"%s\"\n", realpath(b->mesh_path, real) ? real : b->mesh_path);
+        }
+        fprintf(f, "      scale: %.17g\n      translation: ", b->placement.scale);
+        wvec(f, b->placement.translation, 3, 1);
+        fprintf(f, "\n      rotation_deg: ");
+        wvec(f, b->placement.rotation_deg, 3, 1);
+        fputc('\n', f);
+        switch (b->mass_source) {
+        case MASS_FROM_DENSITY: fprintf(f, "      density: %.17g\n", b->density); break;
+        case MASS_FROM_MESH_SCALED: fprintf(f, "      mass: %.17g\n", b->mass); break;
+        case MASS_EXPLICIT:
+            fprintf(f, "      mass: %.17g\n      com: ", b->mass);
+            wvec(f, b->com, 3, 1);
+            fprintf(f, "\n      inertia: ");
+            wvec(f, b->inertia, 6, 1);
+            fputc('\n', f);
+            break;
+        }
+        if (b->weld_to >= 0) fprintf(f, "      weld_to: %s\n", m->bodies[b->weld_to].name);
+        fprintf(f, "      color: ");
+        wvec(f, b->color, 3, 1);
+        fputc('\n', f);
+    }
+    const ElbowDef *d = &m->elbow;
+    fprintf(f, "  elbow:\n    humerus: %s\n    ulna: %s\n    radius: %s\n    humeroulnar: %s\n",
+            m->bodies[d->humerus].name, m->bodies[d->ulna].name, m->bodies[d->radius].name,
+            kinds[d->humeroulnar]);
+    fprintf(f, "    trochlea: "); wvec(f, d->trochlea, 3, 1);
+    fprintf(f, "\n    capitulum: "); wvec(f, d->capitulum, 3, 1);
+    fprintf(f, "\n    druj: "); wvec(f, d->druj, 3, 1);
+    fprintf(f, "\n    mesh_pronation_deg: %.17g\n", RAD2DEG(d->mesh_pronation));
+    double lim[2] = {d->flexion_min, d->flexion_max};
+    fprintf(f, "    flexion_limits_deg: "); wvec(f, lim, 2, 180.0 / ELBOW_PI);
+    lim[0] = d->pronation_min; lim[1] = d->pronation_max;
+    fprintf(f, "\n    pronation_limits_deg: "); wvec(f, lim, 2, 180.0 / ELBOW_PI);
+    fprintf(f, "\n    flexion_damping: %.17g\n    pronation_damping: %.17g\n", d->flexion_damping, d->pronation_damping);
+    fprintf(f, "    humerus_translation: "); wvec(f, d->humerus_translation, 3, 1);
+    /* rotation back to body-fixed XYZ angles: R = Rx Ry Rz */
+    const double *R = d->humerus_rotation;
+    double ry = asin(fmax(-1.0, fmin(1.0, R[2])));
+    double rx = atan2(-R[5], R[8]), rz = atan2(-R[1], R[0]);
+    double rot[3] = {RAD2DEG(rx), RAD2DEG(ry), RAD2DEG(rz)};
+    fprintf(f, "\n    humerus_rotation_deg: "); wvec(f, rot, 3, 1);
+    const ExperimentDef *x = &m->experiment;
+    fprintf(f, "\nexperiment:\n  duration: %.17g\n  timestep: %.17g\n  gravity: ", x->duration, x->timestep);
+    wvec(f, x->gravity, 3, 1);
+    fprintf(f, "\n  initial:\n    flexion_deg: %.17g\n    pronation_deg: %.17g\n", RAD2DEG(x->initial_flexion), RAD2DEG(x->initial_pronation));
+    fprintf(f, "    flexion_velocity_deg_s: %.17g\n    pronation_velocity_deg_s: %.17g\n",
+            RAD2DEG(x->initial_flexion_velocity), RAD2DEG(x->initial_pronation_velocity));
+    if (x->lock_flexion || x->lock_pronation) {
+        fprintf(f, "  lock:\n");
+        if (x->lock_flexion) fprintf(f, "    flexion_deg: %.17g\n", RAD2DEG(x->lock_flexion_value));
+        if (x->lock_pronation) fprintf(f, "    pronation_deg: %.17g\n", RAD2DEG(x->lock_pronation_value));
+    }
+    fprintf(f, "  solver:\n    erp: %.17g\n    cfm: %.17g\n", x->erp, x->cfm);
+    if (m->nloads) fprintf(f, "  loads:\n");
+    for (int i = 0; i < m->nloads; i++) {
+        const LoadDef *l = &m->loads[i];
+        fprintf(f, "    %s:\n      body: %s\n      point: ", l->name, m->bodies[l->body].name);
+        wvec(f, l->point, 3, 1);
+        fprintf(f, "\n      profile: %s\n      start: %.17g\n", profiles[l->profile], l->start);
+        if (isfinite(l->end)) fprintf(f, "      end: %.17g\n", l->end);
+        if (l->profile == LOAD_RAMP) fprintf(f, "      ramp_time: %.17g\n", l->ramp_time);
+        if (l->profile == LOAD_TABLE) {
+            fprintf(f, "      table:\n");
+            for (int r = 0; r < l->ntable; r++) {
+                fprintf(f, "        - ");
+                wvec(f, &l->table[r * 4], 4, 1);
+                fputc('\n', f);
+            }
+        } else {
+            fprintf(f, "      force: ");
+            wvec(f, l->force, 3, 1);
+            fputc('\n', f);
+        }
+    }
+    fprintf(f, "output:\n  root: \"%s\"\n  name: \"%s\"\n  record_every: %d\n", m->output.root, m->output.name,
+            m->output.record_every);
+    return ferror(f) ? -1 : 0;
+}

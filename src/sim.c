@@ -1,2 +1,530 @@
-/* sim: to be written */
-typedef int elbow_sim_placeholder_;
+/* The ODE elbow: building the mechanism, the staged step, and what is measured.
+ *
+ * Mechanism (paper section V). Humerus fixed (an ODE kinematic body at the configured
+ * pose). Constraint rows, counted so that exactly two degrees of freedom remain and no row
+ * is redundant (12 coordinates of ulna + radius, 10 independent rows):
+ *
+ *   ball_amotor (the paper's eqs. 3-6):
+ *     humeroulnar ball at the trochlea T ............ 3 rows   (eq. 4)
+ *     humeroradial ball at the capitulum C ........... 3 rows   (eq. 3)
+ *     distal radioulnar ball at U .................... 3 rows   (eq. 5)
+ *     Euler AMotor ulna/humerus, axis 0 = the ulna's
+ *       long axis, stop lo = hi = 0 ................... 1 row    (eq. 6)
+ *     The loop T-C-U fixes |C - U| on the ulna, which with the ball at T leaves the ulna
+ *     turning about T->C only, once eq. 6 stops its axial spin; the radius keeps one
+ *     freedom, the spin about C->U: pronation-supination.
+ *
+ *   hinge (equivalent alternative):
+ *     humeroulnar hinge about T->C ................... 5 rows
+ *     radius pivoting on the ulna about U->C (hinge) .. 5 rows
+ *     A hinge at the elbow plus both radius balls would be 11 rows for 2 freedoms: one
+ *     redundant row (the distance |C - U| is fixed twice). The pivot hinge expresses the
+ *     same two balls without it: C lies on the flexion axis, so the radius point at C stays
+ *     on the humerus point at C, and U stays on the ulna. Eqs. 3-5 are still measured.
+ *
+ *   Limits and locks: stops on the same joints (Euler AMotor axes in ball_amotor mode,
+ *   hinge stops in hinge mode); a lock is a stop with lo = hi, i.e. a position-level
+ *   constraint (a velocity-level lock creeps: toolchain-notes.md, pitfall 7).
+ *
+ * Integrator: dWorldStep (the exact LCP solver; QuickStep is slower for three bodies and
+ * drifts more at the stops: toolchain-notes.md). Bodies use finite rotation mode.
+ *
+ *          y                     Sign conventions (reference frame, right arm):
+ *          |   flexion > 0:      flexion is a right-handed rotation about T->C (+z
+ *     T----+----C -> z            lateral), swinging the hanging forearm to +x (anterior);
+ *          |                     pronation is a right-handed rotation of the radius about
+ *          U  (pronation about   U->C (proximal), carrying the distal radius from lateral
+ *              U->C, proximal)   (+z) towards anterior (+x).
+ */
+#include "sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vec3.h"
+
+/* ------------------------------------------------------------------ poses --- */
+
+static void ode_to_m3(const dReal *R, double out[9]) {
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) out[3 * i + j] = R[4 * i + j];
+}
+
+static void m3_to_ode(const double R[9], dMatrix3 out) {
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) out[4 * i + j] = R[3 * i + j];
+        out[4 * i + 3] = 0;
+    }
+}
+
+static int root_of(const SimState *s, int body) { return model_body_root(s->model, body); }
+
+void sim_body_pose(const SimState *s, int body, double R[9], double t[3]) {
+    int r = root_of(s, body);
+    dBodyID b = s->body[r];
+    double c[3], Rc[3];
+    ode_to_m3(dBodyGetRotation(b), R);
+    const dReal *p = dBodyGetPosition(b);
+    v3_set(c, p[0], p[1], p[2]);
+    m3_mulv(Rc, R, s->body_com[r]);
+    v3_sub(t, c, Rc); /* x = R (p - com) + x_com = R p + (x_com - R com) */
+}
+
+void sim_point_world(const SimState *s, int body, const double p_ref[3], double out[3]) {
+    double R[9], t[3];
+    sim_body_pose(s, body, R, t);
+    m3_mulv(out, R, p_ref);
+    v3_add(out, out, t);
+}
+
+void sim_point_velocity(const SimState *s, int body, const double p_ref[3], double out[3]) {
+    int r = root_of(s, body);
+    double x[3];
+    sim_point_world(s, r, p_ref, x);
+    dVector3 v;
+    dBodyGetPointVel(s->body[r], x[0], x[1], x[2], v);
+    v3_set(out, v[0], v[1], v[2]);
+}
+
+void sim_add_force(SimState *s, int body, const double p_ref[3], const double f[3]) {
+    int r = root_of(s, body);
+    if (r == s->model->elbow.humerus) return; /* kinematic: takes no force */
+    double x[3];
+    sim_point_world(s, r, p_ref, x);
+    dBodyAddForceAtPos(s->body[r], f[0], f[1], f[2], x[0], x[1], x[2]);
+}
+
+void sim_flexion_axis_world(const SimState *s, double out[3]) {
+    double R[9], t[3];
+    sim_body_pose(s, s->model->elbow.humerus, R, t);
+    m3_mulv(out, R, s->model->flexion_axis);
+}
+
+void sim_pronation_axis_world(const SimState *s, double out[3]) {
+    double R[9], t[3];
+    sim_body_pose(s, s->model->elbow.ulna, R, t);
+    m3_mulv(out, R, s->model->pronation_axis);
+}
+
+/* sets a root body's ODE pose from the reference->world motion (R, t) */
+static void set_body_motion(SimState *s, int r, const double R[9], const double t[3]) {
+    double x[3];
+    m3_mulv(x, R, s->body_com[r]);
+    v3_add(x, x, t);
+    dMatrix3 Ro;
+    m3_to_ode(R, Ro);
+    dBodySetPosition(s->body[r], x[0], x[1], x[2]);
+    dBodySetRotation(s->body[r], Ro);
+}
+
+/* rigid motion of a rotation by angle about unit axis u through point o: x -> R x + t */
+static void rotation_about(const double u[3], const double o[3], double angle, double R[9], double t[3]) {
+    double Ro[3];
+    m3_axis_angle(R, u, angle);
+    m3_mulv(Ro, R, o);
+    v3_sub(t, o, Ro);
+}
+
+void sim_set_coordinates(SimState *s, double flexion, double pronation, double flexion_rate,
+                         double pronation_rate) {
+    const ElbowModel *m = s->model;
+    const ElbowDef *d = &m->elbow;
+    const double *Rh = d->humerus_rotation, *th = d->humerus_translation;
+    double Rf[9], tf[9], Rp[9], tp[3];
+    rotation_about(m->flexion_axis, d->trochlea, flexion, Rf, tf);
+    rotation_about(m->pronation_axis, d->capitulum, pronation - d->mesh_pronation, Rp, tp);
+    /* ulna: H * F;  radius: H * F * P */
+    double Ru[9], tu[3], Rr[9], tr[3], tmp[3];
+    m3_mul(Ru, Rh, Rf);
+    m3_mulv(tu, Rh, tf);
+    v3_add(tu, tu, th);
+    double RfRp[9], trl[3];
+    m3_mul(RfRp, Rf, Rp);
+    m3_mulv(trl, Rf, tp);
+    v3_add(trl, trl, tf);
+    m3_mul(Rr, Rh, RfRp);
+    m3_mulv(tr, Rh, trl);
+    v3_add(tr, tr, th);
+    set_body_motion(s, d->humerus, Rh, th);
+    set_body_motion(s, d->ulna, Ru, tu);
+    set_body_motion(s, d->radius, Rr, tr);
+    /* velocities: flexion about the world flexion axis through T; pronation about the
+     * current pronation axis through C (which lies on the flexion axis) */
+    double fw[3], pw[3], Tw[3], Cw[3], pu[3];
+    m3_mulv(fw, Rh, m->flexion_axis);
+    m3_mulv(pu, Rf, m->pronation_axis);
+    m3_mulv(pw, Rh, pu);
+    m3_mulv(Tw, Rh, d->trochlea);
+    v3_add(Tw, Tw, th);
+    m3_mulv(Cw, Rh, d->capitulum);
+    v3_add(Cw, Cw, th);
+    double wu[3], wr[3], v[3], r[3];
+    v3_scale(wu, fw, flexion_rate);
+    v3_madd(wr, wu, pw, pronation_rate);
+    const dReal *x = dBodyGetPosition(s->body[d->ulna]);
+    v3_set(r, x[0] - Tw[0], x[1] - Tw[1], x[2] - Tw[2]);
+    v3_cross(v, wu, r);
+    dBodySetAngularVel(s->body[d->ulna], wu[0], wu[1], wu[2]);
+    dBodySetLinearVel(s->body[d->ulna], v[0], v[1], v[2]);
+    x = dBodyGetPosition(s->body[d->radius]);
+    v3_set(r, x[0] - Tw[0], x[1] - Tw[1], x[2] - Tw[2]);
+    v3_cross(v, wu, r);
+    v3_set(r, x[0] - Cw[0], x[1] - Cw[1], x[2] - Cw[2]);
+    v3_scale(tmp, pw, pronation_rate);
+    v3_cross(r, tmp, r);
+    v3_add(v, v, r);
+    dBodySetAngularVel(s->body[d->radius], wr[0], wr[1], wr[2]);
+    dBodySetLinearVel(s->body[d->radius], v[0], v[1], v[2]);
+    sim_measure(s);
+}
+
+/* ------------------------------------------------------------- measurement --- */
+
+/* decomposes a relative rotation M (reference frame) in the orthonormal basis (a, b, c):
+ * M = Rot(c, z) Rot(b, y) Rot(a, x); returns x, y, z */
+static void euler_cba(const double M[9], const double a[3], const double b[3], const double c[3],
+                      double *x, double *y, double *z) {
+    const double *E[3] = {a, b, c};
+    double K[9], col[3];
+    for (int j = 0; j < 3; j++) {
+        m3_mulv(col, M, E[j]);
+        for (int i = 0; i < 3; i++) K[3 * i + j] = v3_dot(E[i], col);
+    }
+    *y = -asin(fmax(-1.0, fmin(1.0, K[6])));
+    *x = atan2(K[7], K[8]);
+    *z = atan2(K[3], K[0]);
+}
+
+static double body_kinetic(dBodyID b) {
+    dMass mass;
+    dBodyGetMass(b, &mass);
+    const dReal *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b);
+    double R[9], wb[3], Iw[3], I[9];
+    ode_to_m3(dBodyGetRotation(b), R);
+    double wv[3] = {w[0], w[1], w[2]};
+    m3_tmulv(wb, R, wv); /* body-frame angular velocity */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) I[3 * i + j] = mass.I[4 * i + j];
+    m3_mulv(Iw, I, wb);
+    return 0.5 * mass.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * v3_dot(wb, Iw);
+}
+
+void sim_measure(SimState *s) {
+    const ElbowModel *m = s->model;
+    const ElbowDef *d = &m->elbow;
+    double Rh[9], th[3], Ru[9], tu[3], Rr[9], tr[3], M[9], RT[9];
+    sim_body_pose(s, d->humerus, Rh, th);
+    sim_body_pose(s, d->ulna, Ru, tu);
+    sim_body_pose(s, d->radius, Rr, tr);
+    /* ulna relative to humerus, in the reference frame: M = Rh^T Ru */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) RT[3 * i + j] = Rh[3 * j + i];
+    m3_mul(M, RT, Ru);
+    double b[3], ax, ay, az;
+    v3_cross(b, m->flexion_axis, s->ulna_axis);
+    euler_cba(M, s->ulna_axis, b, m->flexion_axis, &ax, &ay, &az);
+    s->flexion = az;
+    s->residual_eq6 = ax;
+    s->ulna_varus = ay;
+    /* radius relative to ulna: Ru^T Rr, about the pronation axis */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) RT[3 * i + j] = Ru[3 * j + i];
+    m3_mul(M, RT, Rr);
+    double e2[3], px, py, pz;
+    v3_cross(e2, m->pronation_axis, s->radius_ref_dir);
+    euler_cba(M, m->pronation_axis, s->radius_ref_dir, e2, &px, &py, &pz);
+    double pr = d->mesh_pronation + px;
+    if (pr > ELBOW_PI) pr -= 2 * ELBOW_PI;
+    if (pr < -ELBOW_PI) pr += 2 * ELBOW_PI;
+    s->pronation = pr;
+    /* rates */
+    double fw[3], pw[3];
+    sim_flexion_axis_world(s, fw);
+    sim_pronation_axis_world(s, pw);
+    const dReal *wu = dBodyGetAngularVel(s->body[d->ulna]), *wr = dBodyGetAngularVel(s->body[d->radius]);
+    const dReal *wh = dBodyGetAngularVel(s->body[d->humerus]);
+    double rel[3] = {wu[0] - wh[0], wu[1] - wh[1], wu[2] - wh[2]};
+    s->flexion_rate = v3_dot(rel, fw);
+    v3_set(rel, wr[0] - wu[0], wr[1] - wu[1], wr[2] - wu[2]);
+    s->pronation_rate = v3_dot(rel, pw);
+    /* residuals of eqs. 3-5: joint-point gaps */
+    double a[3], c[3];
+    sim_point_world(s, d->radius, d->capitulum, a);
+    sim_point_world(s, d->humerus, d->capitulum, c);
+    s->residual_eq3 = v3_dist(a, c);
+    sim_point_world(s, d->ulna, d->trochlea, a);
+    sim_point_world(s, d->humerus, d->trochlea, c);
+    s->residual_eq4 = v3_dist(a, c);
+    sim_point_world(s, d->radius, d->druj, a);
+    sim_point_world(s, d->ulna, d->druj, c);
+    s->residual_eq5 = v3_dist(a, c);
+    /* forearm elevation above the horizontal (plane normal to gravity; y if no gravity) */
+    double up[3], fa[3];
+    v3_scale(up, m->experiment.gravity, -1.0);
+    if (v3_normalize(up) == 0.0) v3_set(up, 0, 1, 0);
+    sim_point_world(s, d->ulna, d->druj, a);
+    sim_point_world(s, d->ulna, d->trochlea, c);
+    v3_sub(fa, a, c);
+    v3_normalize(fa);
+    s->forearm_elevation = asin(fmax(-1.0, fmin(1.0, v3_dot(fa, up))));
+    /* energy */
+    double ke = 0, pe = 0;
+    for (int i = 0; i < m->nbodies; i++) {
+        if (!s->body[i] || i == d->humerus) continue;
+        ke += body_kinetic(s->body[i]);
+        const dReal *x = dBodyGetPosition(s->body[i]);
+        double xv[3] = {x[0], x[1], x[2]};
+        pe -= m->mass[i].mass * v3_dot(m->experiment.gravity, xv);
+    }
+    s->kinetic_energy = ke;
+    s->potential_energy = pe;
+}
+
+/* ----------------------------------------------------------------- build --- */
+
+static void odeMessage(int num, const char *msg, va_list ap) {
+    fprintf(stderr, "elbowsim: ODE message %d: ", num);
+    vfprintf(stderr, msg, ap);
+    fputc('\n', stderr);
+}
+
+static void set_stop_pair(dJointID j, int hinge, int axis, double lo, double hi) {
+    static const int LO[3] = {dParamLoStop, dParamLoStop2, dParamLoStop3};
+    static const int HI[3] = {dParamHiStop, dParamHiStop2, dParamHiStop3};
+    /* set hi first when raising, lo first when lowering, so lo <= hi holds throughout */
+    if (hinge) {
+        dJointSetHingeParam(j, dParamHiStop, dInfinity);
+        dJointSetHingeParam(j, dParamLoStop, lo);
+        dJointSetHingeParam(j, dParamHiStop, hi);
+    } else {
+        dJointSetAMotorParam(j, HI[axis], dInfinity);
+        dJointSetAMotorParam(j, LO[axis], lo);
+        dJointSetAMotorParam(j, HI[axis], hi);
+    }
+}
+
+SimState *sim_create(const ElbowModel *m, ElbowError *err) {
+    const ElbowDef *d = &m->elbow;
+    SimState *s = calloc(1, sizeof *s);
+    if (!s) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+        return NULL;
+    }
+    dInitODE2(0);
+    dSetMessageHandler(odeMessage);
+    s->model = m;
+    s->world = dWorldCreate();
+    dWorldSetGravity(s->world, m->experiment.gravity[0], m->experiment.gravity[1], m->experiment.gravity[2]);
+    dWorldSetERP(s->world, m->experiment.erp);
+    dWorldSetCFM(s->world, m->experiment.cfm);
+    /* bodies: one ODE body per unwelded body, frame at its (combined) centre of mass */
+    for (int i = 0; i < m->nbodies; i++) {
+        if (m->bodies[i].weld_to >= 0) continue;
+        s->body[i] = dBodyCreate(s->world);
+        v3_copy(s->body_com[i], m->mass[i].com);
+        if (i == d->humerus) {
+            dBodySetKinematic(s->body[i]);
+        } else {
+            MassProps p = m->mass[i];
+            v3_set(p.com, 0, 0, 0);
+            dMass dm;
+            massprops_to_dmass(&p, &dm);
+            if (!dMassCheck(&dm)) {
+                elbow_fail(err, ELBOW_EXIT_SCENE, "%s: body '%s': mass properties are not physical (mass %.3g kg)",
+                           m->scene_path, m->bodies[i].name, p.mass);
+                sim_destroy(s);
+                return NULL;
+            }
+            dBodySetMass(s->body[i], &dm);
+            dBodySetFiniteRotationMode(s->body[i], 1);
+            dBodySetGyroscopicMode(s->body[i], 1);
+        }
+    }
+    /* reference-frame axes for eq. 6 and pronation */
+    double tu[3];
+    v3_sub(tu, d->druj, d->trochlea);
+    v3_madd(s->ulna_axis, tu, m->flexion_axis, -v3_dot(tu, m->flexion_axis));
+    v3_normalize(s->ulna_axis);
+    v3_madd(s->radius_ref_dir, m->flexion_axis, m->pronation_axis, -v3_dot(m->flexion_axis, m->pronation_axis));
+    v3_normalize(s->radius_ref_dir);
+    /* joints are made at the mesh pose, where every joint angle is zero */
+    sim_set_coordinates(s, 0.0, d->mesh_pronation, 0.0, 0.0);
+    double Tw[3], Cw[3], Uw[3], fw[3], pw[3], aw[3], ew[3];
+    sim_point_world(s, d->humerus, d->trochlea, Tw);
+    sim_point_world(s, d->humerus, d->capitulum, Cw);
+    sim_point_world(s, d->ulna, d->druj, Uw);
+    m3_mulv(fw, d->humerus_rotation, m->flexion_axis);
+    m3_mulv(pw, d->humerus_rotation, m->pronation_axis);
+    m3_mulv(aw, d->humerus_rotation, s->ulna_axis);
+    m3_mulv(ew, d->humerus_rotation, s->radius_ref_dir);
+    dBodyID H = s->body[d->humerus], U = s->body[d->ulna], R = s->body[d->radius];
+    const ExperimentDef *x = &m->experiment;
+    double flo = d->flexion_min, fhi = d->flexion_max;
+    double plo = d->pronation_min - d->mesh_pronation, phi = d->pronation_max - d->mesh_pronation;
+    if (x->lock_flexion) flo = fhi = x->lock_flexion_value;
+    if (x->lock_pronation) plo = phi = x->lock_pronation_value - d->mesh_pronation;
+    if (d->humeroulnar == HUMEROULNAR_BALL_AMOTOR) {
+        s->joint_humeroulnar = dJointCreateBall(s->world, 0);
+        dJointAttach(s->joint_humeroulnar, U, H);
+        dJointSetBallAnchor(s->joint_humeroulnar, Tw[0], Tw[1], Tw[2]);
+        s->joint_humeroradial = dJointCreateBall(s->world, 0);
+        dJointAttach(s->joint_humeroradial, R, H);
+        dJointSetBallAnchor(s->joint_humeroradial, Cw[0], Cw[1], Cw[2]);
+        s->joint_radioulnar = dJointCreateBall(s->world, 0);
+        dJointAttach(s->joint_radioulnar, R, U);
+        dJointSetBallAnchor(s->joint_radioulnar, Uw[0], Uw[1], Uw[2]);
+        /* eq. 6: Euler AMotor, axis 0 on the ulna (its long axis), axis 2 on the humerus
+         * (the flexion axis); angle 0 locked, angle 2 carries the flexion stops */
+        dJointID a = dJointCreateAMotor(s->world, 0);
+        dJointAttach(a, U, H);
+        dJointSetAMotorMode(a, dAMotorEuler);
+        dJointSetAMotorAxis(a, 0, 1, aw[0], aw[1], aw[2]);
+        dJointSetAMotorAxis(a, 2, 2, fw[0], fw[1], fw[2]);
+        set_stop_pair(a, 0, 0, 0.0, 0.0);
+        set_stop_pair(a, 0, 2, flo, fhi);
+        s->joint_ulna_axial = a;
+        /* pronation stops: Euler AMotor radius/ulna, axis 0 = pronation axis on the radius */
+        dJointID p = dJointCreateAMotor(s->world, 0);
+        dJointAttach(p, R, U);
+        dJointSetAMotorMode(p, dAMotorEuler);
+        dJointSetAMotorAxis(p, 0, 1, pw[0], pw[1], pw[2]);
+        dJointSetAMotorAxis(p, 2, 2, ew[0], ew[1], ew[2]);
+        set_stop_pair(p, 0, 0, plo, phi);
+        s->joint_pronation_limit = p;
+    } else {
+        s->joint_humeroulnar = dJointCreateHinge(s->world, 0);
+        dJointAttach(s->joint_humeroulnar, U, H);
+        dJointSetHingeAnchor(s->joint_humeroulnar, Tw[0], Tw[1], Tw[2]);
+        dJointSetHingeAxis(s->joint_humeroulnar, fw[0], fw[1], fw[2]);
+        set_stop_pair(s->joint_humeroulnar, 1, 0, flo, fhi);
+        s->joint_radioulnar = dJointCreateHinge(s->world, 0);
+        dJointAttach(s->joint_radioulnar, R, U);
+        dJointSetHingeAnchor(s->joint_radioulnar, Cw[0], Cw[1], Cw[2]);
+        dJointSetHingeAxis(s->joint_radioulnar, pw[0], pw[1], pw[2]);
+        set_stop_pair(s->joint_radioulnar, 1, 0, plo, phi);
+    }
+    double f0 = x->lock_flexion ? x->lock_flexion_value : x->initial_flexion;
+    double p0 = x->lock_pronation ? x->lock_pronation_value : x->initial_pronation;
+    sim_set_coordinates(s, f0, p0, x->lock_flexion ? 0.0 : x->initial_flexion_velocity,
+                        x->lock_pronation ? 0.0 : x->initial_pronation_velocity);
+    return s;
+}
+
+void sim_destroy(SimState *s) {
+    if (!s) return;
+    if (s->world) {
+        dWorldDestroy(s->world); /* destroys its bodies and joints */
+        dCloseODE();
+    }
+    free(s);
+}
+
+/* ------------------------------------------------------------------ step --- */
+
+void sim_load_at(const LoadDef *l, double t, double out[3]) {
+    double k = 0.0;
+    if (l->profile == LOAD_TABLE) {
+        if (t < l->start || t >= l->end) { v3_set(out, 0, 0, 0); return; }
+        const double *T = l->table;
+        int n = l->ntable;
+        if (t <= T[0]) { v3_set(out, T[1], T[2], T[3]); return; }
+        if (t >= T[(n - 1) * 4]) { v3_set(out, T[(n - 1) * 4 + 1], T[(n - 1) * 4 + 2], T[(n - 1) * 4 + 3]); return; }
+        int i = 0;
+        while (i + 1 < n && T[(i + 1) * 4] <= t) i++;
+        double a = (t - T[i * 4]) / (T[(i + 1) * 4] - T[i * 4]);
+        for (int c = 0; c < 3; c++) out[c] = T[i * 4 + 1 + c] + a * (T[(i + 1) * 4 + 1 + c] - T[i * 4 + 1 + c]);
+        return;
+    }
+    if (t >= l->start && t < l->end) {
+        k = 1.0;
+        if (l->profile == LOAD_RAMP) k = fmin(1.0, (t - l->start) / l->ramp_time);
+    }
+    v3_scale(out, l->force, k);
+}
+
+/* power = sum F . v over forces applied this step, accumulated into work_in */
+static void apply_loads_and_damping(SimState *s, double *power) {
+    const ElbowModel *m = s->model;
+    const ElbowDef *d = &m->elbow;
+    for (int i = 0; i < m->nloads; i++) {
+        const LoadDef *l = &m->loads[i];
+        double f[3], v[3];
+        sim_load_at(l, s->time, f);
+        v3_copy(s->load_force[i], f);
+        if (f[0] == 0 && f[1] == 0 && f[2] == 0) continue;
+        sim_add_force(s, l->body, l->point, f);
+        sim_point_velocity(s, l->body, l->point, v);
+        *power += v3_dot(f, v);
+    }
+    if (d->flexion_damping > 0) {
+        double fw[3], tq[3];
+        sim_flexion_axis_world(s, fw);
+        v3_scale(tq, fw, -d->flexion_damping * s->flexion_rate);
+        /* the forearm turns as one about the flexion axis: damp both bones' share by
+         * applying the torque to the ulna (the radius follows through its joints) */
+        dBodyAddTorque(s->body[d->ulna], tq[0], tq[1], tq[2]);
+        *power += -d->flexion_damping * s->flexion_rate * s->flexion_rate;
+    }
+    if (d->pronation_damping > 0) {
+        double pw[3], tq[3];
+        sim_pronation_axis_world(s, pw);
+        v3_scale(tq, pw, -d->pronation_damping * s->pronation_rate);
+        dBodyAddTorque(s->body[d->radius], tq[0], tq[1], tq[2]);
+        dBodyAddTorque(s->body[d->ulna], -tq[0], -tq[1], -tq[2]);
+        *power += -d->pronation_damping * s->pronation_rate * s->pronation_rate;
+    }
+}
+
+static int check_fault(SimState *s) {
+    const ElbowModel *m = s->model;
+    for (int i = 0; i < m->nbodies; i++) {
+        if (!s->body[i]) continue;
+        const dReal *p = dBodyGetPosition(s->body[i]), *v = dBodyGetLinearVel(s->body[i]),
+                    *w = dBodyGetAngularVel(s->body[i]);
+        int finite = 1;
+        double vmax = 0, wmax = 0;
+        for (int k = 0; k < 3; k++) {
+            finite &= isfinite(p[k]) && isfinite(v[k]) && isfinite(w[k]);
+            vmax = fmax(vmax, fabs(v[k]));
+            wmax = fmax(wmax, fabs(w[k]));
+        }
+        if (!finite || vmax > 100.0 || wmax > 1000.0) {
+            snprintf(s->fault_msg, sizeof s->fault_msg,
+                     "t = %.6f s (step %ld): body '%s' %s (speed %.3g m/s, spin %.3g rad/s). "
+                     "Likely cause: a time step too large for the muscle stiffness or load "
+                     "(try experiment.timestep smaller), or a force or mass given in the wrong units",
+                     s->time, s->step, m->bodies[i].name, finite ? "exploded" : "became non-finite (NaN or inf)",
+                     vmax, wmax);
+            s->fault = 1;
+            return ELBOW_EXIT_SIM_FAULT;
+        }
+    }
+    double worst = fmax(s->residual_eq3, fmax(s->residual_eq4, s->residual_eq5));
+    if (!(worst < 0.01) || !(fabs(s->residual_eq6) < 0.1)) {
+        snprintf(s->fault_msg, sizeof s->fault_msg,
+                 "t = %.6f s (step %ld): the joints came apart (gap %.3g m, ulna axial rotation %.3g rad). "
+                 "Likely cause: forces too large for the time step; reduce experiment.timestep",
+                 s->time, s->step, worst, s->residual_eq6);
+        s->fault = 1;
+        return ELBOW_EXIT_SIM_FAULT;
+    }
+    return 0;
+}
+
+int sim_step(SimState *s) {
+    if (s->fault) return ELBOW_EXIT_SIM_FAULT;
+    const double dt = s->model->experiment.timestep;
+    double power = 0.0;
+    /* apply: external loads and joint damping (muscles add theirs here too) */
+    apply_loads_and_damping(s, &power);
+    /* integrate */
+    dWorldStep(s->world, dt);
+    s->step++;
+    s->time = (double)s->step * dt;
+    s->work_in += power * dt;
+    /* measure and check */
+    sim_measure(s);
+    return check_fault(s);
+}

@@ -1,0 +1,140 @@
+/* ElbowModel: the constant description of a scene, filled by scene_load() from YAML and
+ * never changed while a simulation runs (MuJoCo's mjModel; see STYLE.md 1).
+ *
+ * Frames and units. SI throughout (m, kg, s, N, rad); the scene file writes angles in
+ * degrees and scene.c converts them. Every body, point and landmark is given in the
+ * REFERENCE FRAME: the frame the meshes are drawn in, with the arm in anatomical position
+ * (humerus vertical, elbow extended, forearm supinated): x anterior, y superior, z lateral
+ * (right arm), origin on the flexion axis. `humerus_pose` places that frame in the world.
+ *
+ *                y (superior)
+ *                |      humerus
+ *                |
+ *     trochlea T-+-C capitulum     flexion axis = T->C (about +z): flexion > 0 swings the
+ *                |                 forearm anteriorly (+x) from full extension
+ *      ulna  |   |   | radius      pronation axis = C->U reversed (U->C, proximal): pronation
+ *            U---+---+ (DRUJ)      > 0 carries the distal radius from lateral to anterior
+ */
+#ifndef ELBOW_MODEL_H
+#define ELBOW_MODEL_H
+
+#include "errors.h"
+#include "mesh.h"
+#include "massprops.h"
+#include "muscle.h"
+
+#define ELBOW_NAME_MAX 64
+#define ELBOW_PATH_MAX 1024
+#define ELBOW_MAX_BODIES 16
+#define ELBOW_MAX_LOADS 32
+#define ELBOW_MAX_PATH_POINTS 16
+#define ELBOW_MAX_WARNINGS 16
+
+typedef enum {
+    MASS_FROM_DENSITY = 0, /* mesh volume x density (dMassSetTrimesh) */
+    MASS_FROM_MESH_SCALED, /* mesh shape, scaled to a given total mass */
+    MASS_EXPLICIT          /* mass, centre of mass and inertia given in the scene */
+} MassSource;
+
+typedef struct {
+    char name[ELBOW_NAME_MAX];        /* unique body name */
+    char mesh_path[ELBOW_PATH_MAX];   /* resolved mesh file path ("" = no mesh) */
+    MeshPlacement placement;          /* mesh file units and pose -> reference frame */
+    MassSource mass_source;           /* where the mass properties come from */
+    double density;                   /* [kg/m^3]   MASS_FROM_DENSITY */
+    double mass;                      /* [kg]       MASS_FROM_MESH_SCALED and MASS_EXPLICIT */
+    double com[3];                    /* [m]        MASS_EXPLICIT: reference frame */
+    double inertia[6];                /* [kg m^2]   MASS_EXPLICIT: about com, Ixx Iyy Izz Ixy Ixz Iyz */
+    int weld_to;                      /* index of the body this one is rigidly part of, -1 none */
+    double color[3];                  /* render colour, 0..1 */
+} BodyDef;
+
+typedef enum {
+    HUMEROULNAR_BALL_AMOTOR = 0, /* paper: ball at the trochlea + angular motor holding the
+                                    ulna's axial rotation (eq. 6) */
+    HUMEROULNAR_HINGE            /* equivalent alternative: hinge about T->C; the radius then
+                                    pivots on the ulna (see sim.c for why) */
+} HumeroulnarKind;
+
+/* the elbow mechanism: which bodies play which role, and where the joint centres are */
+typedef struct {
+    int humerus, ulna, radius;       /* body indices */
+    HumeroulnarKind humeroulnar;     /* humeroulnar joint formulation */
+    double trochlea[3];              /* [m] trochlea centre: humeroulnar ball (reference frame) */
+    double capitulum[3];             /* [m] capitulum centre: humeroradial ball */
+    double druj[3];                  /* [m] distal radioulnar joint centre (ulnar head) */
+    double mesh_pronation;           /* [rad] pronation of the radius as the meshes are drawn */
+    double flexion_min, flexion_max;     /* [rad] physiological limits */
+    double pronation_min, pronation_max; /* [rad] */
+    double flexion_damping;          /* [N m s/rad] viscous joint damping, 0 = none */
+    double pronation_damping;        /* [N m s/rad] */
+    double humerus_translation[3];   /* [m] world position of the reference-frame origin */
+    double humerus_rotation[9];      /* world <- reference rotation (row-major) */
+} ElbowDef;
+
+typedef enum { LOAD_CONSTANT = 0, LOAD_STEP, LOAD_RAMP, LOAD_TABLE } LoadProfile;
+
+/* an external force at a point on a body, given in the world frame */
+typedef struct {
+    char name[ELBOW_NAME_MAX];
+    int body;                  /* body index */
+    double point[3];           /* [m] application point, reference frame */
+    double force[3];           /* [N] world frame: full value (constant/step/ramp) */
+    LoadProfile profile;
+    double start, end;         /* [s] active in [start, end); step: 0 before start */
+    double ramp_time;          /* [s] ramp: rises linearly from 0 to force over this time */
+    int ntable;                /* table rows */
+    double *table;             /* [ntable*4] t, fx, fy, fz; linear interpolation, held flat
+                                  outside; owned */
+} LoadDef;
+
+typedef struct {
+    double duration;           /* [s] simulated time */
+    double timestep;           /* [s] fixed step */
+    double gravity[3];         /* [m/s^2] world frame */
+    double initial_flexion;    /* [rad] */
+    double initial_pronation;  /* [rad] */
+    double initial_flexion_velocity;   /* [rad/s] */
+    double initial_pronation_velocity; /* [rad/s] */
+    int lock_flexion;          /* 1 = flexion held at lock_flexion_value */
+    double lock_flexion_value; /* [rad] */
+    int lock_pronation;
+    double lock_pronation_value; /* [rad] */
+    double erp, cfm;           /* ODE constraint error reduction and mixing */
+} ExperimentDef;
+
+typedef struct {
+    char root[ELBOW_PATH_MAX]; /* output root folder ("out") */
+    char name[ELBOW_NAME_MAX]; /* run folder name under root (default: scene file stem) */
+    int record_every;          /* write a CSV row every N steps */
+} OutputDef;
+
+typedef struct ElbowModel {
+    char scene_path[ELBOW_PATH_MAX]; /* the scene file given by the user */
+    int nbodies;
+    BodyDef bodies[ELBOW_MAX_BODIES];
+    ElbowDef elbow;
+    int nloads;
+    LoadDef loads[ELBOW_MAX_LOADS];
+    ExperimentDef experiment;
+    OutputDef output;
+    /* derived by model_finalize() (not in the scene file) */
+    Mesh meshes[ELBOW_MAX_BODIES];     /* loaded meshes, reference frame */
+    MassProps mass[ELBOW_MAX_BODIES];  /* per body incl. welded children (0 for welded ones) */
+    MassProps own_mass[ELBOW_MAX_BODIES]; /* per body alone */
+    double flexion_axis[3];            /* unit T->C, reference frame */
+    double pronation_axis[3];          /* unit U->C, reference frame */
+    int nwarnings;                     /* implausible but legal input, printed by the CLI */
+    char warnings[ELBOW_MAX_WARNINGS][256];
+} ElbowModel;
+
+/* fills documented defaults (an empty model) */
+void model_init(ElbowModel *m);
+/* loads meshes, computes mass properties and derived axes, checks the mechanism */
+int model_finalize(ElbowModel *m, ElbowError *err);
+void model_free(ElbowModel *m);
+int model_find_body(const ElbowModel *m, const char *name);
+/* the body a welded body moves with (itself if not welded) */
+int model_body_root(const ElbowModel *m, int body);
+
+#endif

@@ -1,0 +1,42 @@
+/* The run driver shared by the CLI, the tests and the benchmarks:
+ * scene -> model -> state -> step loop -> output folder. */
+#ifndef ELBOW_RUN_H
+#define ELBOW_RUN_H
+
+#include "errors.h"
+#include "model.h"
+#include "sim.h"
+
+typedef struct {
+    const char *scene_path;
+    const char *const *overrides; /* "--set" assignments, applied in order */
+    int noverrides;
+    int force;                    /* replace an existing run folder */
+    int quiet;                    /* no progress or summary on stdout */
+    int write_output;             /* 0 = simulate only (tests, benchmarks) */
+} RunOptions;
+
+typedef struct {
+    char out_dir[ELBOW_PATH_MAX + 160]; /* where the run folder ended up ("" if none) */
+    long steps;
+    double sim_time;              /* [s] */
+    double setup_seconds;         /* parse + meshes + ODE build */
+    double wall_seconds;          /* step loop */
+    double final_flexion, final_pronation; /* [rad] */
+    double max_residual;          /* [m] worst of eqs. 3-5 over the run */
+    double max_axial;             /* [rad] worst |eq. 6| over the run */
+} RunResult;
+
+/* runs a scene end to end; returns 0 or an ELBOW_EXIT_* code with err filled */
+int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err);
+/* loads and finalizes a scene into m (model_init is done here); for check and tests */
+int run_load_model(const char *scene, const char *const *overrides, int noverrides,
+                   ElbowModel *m, ElbowError *err);
+/* installs SIGINT/SIGTERM handlers that make the loop stop cleanly */
+void run_install_signal_handlers(void);
+/* nonzero once SIGINT or SIGTERM arrived */
+int run_interrupted(void);
+
+double run_now_seconds(void);
+
+#endif

@@ -1,0 +1,21 @@
+/* Scene files: YAML -> validated ElbowModel (and back, as the resolved scene). */
+#ifndef ELBOW_SCENE_H
+#define ELBOW_SCENE_H
+
+#include "errors.h"
+#include "model.h"
+#include "stree.h"
+
+/* parses `path` (with its includes), applies the `--set` overrides in order, validates
+ * every key and value, and fills `m` (model_init first). Meshes are NOT loaded here:
+ * call model_finalize(). Returns 0, or an ELBOW_EXIT_* code with a message naming
+ * file:line:col and the key. */
+int scene_load(const char *path, const char *const *overrides, int noverrides, ElbowModel *m,
+               ElbowError *err);
+/* the same from an already merged tree (tests, fuzzing); `scene_path` labels the model */
+int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowError *err);
+/* writes the fully resolved model (every key, defaults filled in) as a scene file that
+ * scene_load() reads back to the same model */
+int scene_write_resolved(const ElbowModel *m, FILE *f);
+
+#endif

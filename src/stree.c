@@ -1,0 +1,517 @@
+/* STree: YAML (libfyaml events) -> position-carrying tree, includes, merge, --set. */
+#include "stree.h"
+
+#include <libfyaml.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define STREE_MAX_DEPTH 64
+#define STREE_MAX_INCLUDE_DEPTH 16
+
+static char *dup_str(const char *s, size_t n) {
+    char *p = malloc(n + 1);
+    if (!p) return NULL;
+    memcpy(p, s, n);
+    p[n] = '\0';
+    return p;
+}
+
+static SNode *node_new(SNodeKind kind, const char *file, int line, int col) {
+    SNode *n = calloc(1, sizeof *n);
+    if (!n) return NULL;
+    n->kind = kind;
+    n->file = dup_str(file, strlen(file));
+    n->line = line;
+    n->col = col;
+    return n;
+}
+
+void stree_free(SNode *n) {
+    while (n) {
+        SNode *next = n->next;
+        stree_free(n->child);
+        free(n->key);
+        free(n->text);
+        free(n->file);
+        free(n);
+        n = next;
+    }
+}
+
+SNode *stree_get(const SNode *map, const char *key) {
+    if (!map || map->kind != SN_MAP) return NULL;
+    for (SNode *c = map->child; c; c = c->next)
+        if (c->key && strcmp(c->key, key) == 0) return c;
+    return NULL;
+}
+
+int stree_count(const SNode *n) {
+    int k = 0;
+    if (n)
+        for (SNode *c = n->child; c; c = c->next) k++;
+    return k;
+}
+
+static void append_child(SNode *parent, SNode *child) {
+    SNode **p = &parent->child;
+    while (*p) p = &(*p)->next;
+    *p = child;
+}
+
+/* ---------------------------------------------------------------- parsing (events) --- */
+
+typedef struct {
+    SNode *node;        /* the open collection */
+    char *pending_key;  /* mapping: key waiting for its value */
+    int key_line, key_col;
+} Frame;
+
+static void token_pos(struct fy_token *t, int *line, int *col) {
+    const struct fy_mark *m = t ? fy_token_start_mark(t) : NULL;
+    if (m) {
+        *line = m->line + 1;
+        *col = m->column + 1;
+    }
+}
+
+/* first collected libfyaml diagnostic as "file:line:col: message" */
+static void diag_message(struct fy_parser *fyp, const char *name, ElbowError *err) {
+    struct fy_diag *diag = fy_parser_get_diag(fyp);
+    void *iter = NULL;
+    struct fy_diag_error *de = diag ? fy_diag_errors_iterate(diag, &iter) : NULL;
+    if (de)
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: YAML syntax error: %s", name, de->line + 1,
+                   de->column + 1, de->msg ? de->msg : "invalid YAML");
+    else
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s: YAML syntax error", name);
+    if (diag) fy_diag_unref(diag);
+}
+
+/* adds a finished node to the top frame; 0 on success */
+static int frame_add(Frame *top, SNode *n, const char *name, ElbowError *err) {
+    SNode *parent = top->node;
+    if (parent->kind == SN_SEQ) {
+        append_child(parent, n);
+        return 0;
+    }
+    if (!top->pending_key) { /* n is a key */
+        if (n->kind != SN_SCALAR) {
+            elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: mapping keys must be plain names, not %s",
+                       name, n->line, n->col, n->kind == SN_MAP ? "mappings" : "sequences");
+            stree_free(n);
+            return -1;
+        }
+        SNode *dup = stree_get(parent, n->text);
+        if (dup) {
+            elbow_fail(err, ELBOW_EXIT_SCENE,
+                       "%s:%d:%d: duplicate key '%s' (first given at line %d, column %d); each "
+                       "name may appear once",
+                       name, n->line, n->col, n->text, dup->key_line, dup->key_col);
+            stree_free(n);
+            return -1;
+        }
+        top->pending_key = n->text;
+        top->key_line = n->line;
+        top->key_col = n->col;
+        n->text = NULL;
+        stree_free(n);
+        return 0;
+    }
+    n->key = top->pending_key;
+    n->key_line = top->key_line;
+    n->key_col = top->key_col;
+    top->pending_key = NULL;
+    append_child(parent, n);
+    return 0;
+}
+
+static SNode *parse_with(struct fy_parser *fyp, const char *name, ElbowError *err) {
+    Frame stack[STREE_MAX_DEPTH + 1];
+    int depth = 0, ndocs = 0, failed = 0;
+    SNode *root = NULL;
+    struct fy_event *ev;
+    memset(stack, 0, sizeof stack);
+    while (!failed && (ev = fy_parser_parse(fyp)) != NULL) {
+        int line = 1, col = 1;
+        token_pos(fy_event_get_token(ev), &line, &col);
+        SNode *n = NULL;
+        switch (ev->type) {
+        case FYET_DOCUMENT_START:
+            if (++ndocs > 1) {
+                elbow_fail(err, ELBOW_EXIT_SCENE,
+                           "%s:%d:%d: a scene file holds one YAML document; found a second one",
+                           name, line, col);
+                failed = 1;
+            }
+            break;
+        case FYET_MAPPING_START:
+        case FYET_SEQUENCE_START:
+            if (depth >= STREE_MAX_DEPTH) {
+                elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: nesting deeper than %d levels",
+                           name, line, col, STREE_MAX_DEPTH);
+                failed = 1;
+                break;
+            }
+            n = node_new(ev->type == FYET_MAPPING_START ? SN_MAP : SN_SEQ, name, line, col);
+            if (!n) { failed = 1; break; }
+            stack[++depth].node = n;
+            break;
+        case FYET_MAPPING_END:
+        case FYET_SEQUENCE_END: {
+            if (depth < 1) { failed = 1; break; }
+            SNode *done = stack[depth].node;
+            free(stack[depth].pending_key);
+            stack[depth].pending_key = NULL;
+            depth--;
+            if (depth == 0) {
+                root = done;
+            } else if (frame_add(&stack[depth], done, name, err)) {
+                failed = 1;
+            }
+            break;
+        }
+        case FYET_SCALAR: {
+            size_t len = 0;
+            struct fy_token *t = ev->scalar.value;
+            const char *txt = t ? fy_token_get_text(t, &len) : "";
+            if (!txt) txt = "";
+            n = node_new(SN_SCALAR, name, line, col);
+            if (!n) { failed = 1; break; }
+            n->text = dup_str(txt, len);
+            enum fy_scalar_style st = t ? fy_token_scalar_style(t) : FYSS_PLAIN;
+            n->quoted = st != FYSS_PLAIN && st != FYSS_ANY;
+            if (depth == 0) {
+                if (root) stree_free(root);
+                root = n; /* a document that is a bare scalar: rejected by the caller */
+            } else if (frame_add(&stack[depth], n, name, err)) {
+                failed = 1;
+            }
+            break;
+        }
+        case FYET_ALIAS:
+            elbow_fail(err, ELBOW_EXIT_SCENE,
+                       "%s:%d:%d: YAML aliases (*name) are not supported in scene files; use "
+                       "include: and overrides instead",
+                       name, line, col);
+            failed = 1;
+            break;
+        default:
+            break;
+        }
+        fy_parser_event_free(fyp, ev);
+    }
+    if (!failed && fy_parser_get_stream_error(fyp)) {
+        diag_message(fyp, name, err);
+        failed = 1;
+    }
+    /* unwind whatever is still open */
+    for (; depth > 0; depth--) {
+        free(stack[depth].pending_key);
+        stree_free(stack[depth].node);
+    }
+    if (failed) {
+        if (err && err->code == 0) elbow_fail(err, ELBOW_EXIT_SCENE, "%s: could not parse", name);
+        stree_free(root);
+        return NULL;
+    }
+    if (!root) root = node_new(SN_MAP, name, 1, 1); /* empty file = empty mapping */
+    return root;
+}
+
+static struct fy_parser *parser_new(void) {
+    struct fy_parse_cfg cfg;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
+    return fy_parser_create(&cfg);
+}
+
+SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err) {
+    struct fy_parser *fyp = parser_new();
+    if (!fyp) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "%s: cannot create YAML parser", name);
+        return NULL;
+    }
+    SNode *root = NULL;
+    if (fy_parser_set_string(fyp, text, len) == 0) root = parse_with(fyp, name, err);
+    else elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read input", name);
+    fy_parser_destroy(fyp);
+    return root;
+}
+
+static SNode *load_file_raw(const char *path, ElbowError *err) {
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot open scene file (does it exist?)", path);
+        return NULL;
+    }
+    fclose(f);
+    struct fy_parser *fyp = parser_new();
+    if (!fyp) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "%s: cannot create YAML parser", path);
+        return NULL;
+    }
+    SNode *root = NULL;
+    if (fy_parser_set_input_file(fyp, path) == 0) root = parse_with(fyp, path, err);
+    else elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read scene file", path);
+    fy_parser_destroy(fyp);
+    return root;
+}
+
+/* ----------------------------------------------------------------------- merging --- */
+
+void stree_merge(SNode *dst, SNode *src) {
+    if (!dst || !src) return;
+    if (dst->kind != SN_MAP || src->kind != SN_MAP) {
+        /* replace dst's content by src's, keeping dst's key */
+        stree_free(dst->child);
+        free(dst->text);
+        free(dst->file);
+        dst->kind = src->kind;
+        dst->text = src->text;
+        dst->quoted = src->quoted;
+        dst->file = src->file;
+        dst->line = src->line;
+        dst->col = src->col;
+        dst->child = src->child;
+        src->text = NULL;
+        src->file = NULL;
+        src->child = NULL;
+        stree_free(src);
+        return;
+    }
+    SNode *c = src->child;
+    src->child = NULL;
+    while (c) {
+        SNode *next = c->next;
+        c->next = NULL;
+        SNode *d = stree_get(dst, c->key);
+        if (d) {
+            d->key_line = c->key_line;
+            d->key_col = c->key_col;
+            stree_merge(d, c);
+        } else {
+            append_child(dst, c);
+        }
+        c = next;
+    }
+    stree_free(src);
+}
+
+/* ---------------------------------------------------------------------- includes --- */
+
+static void dir_of(const char *path, char *out, size_t n) {
+    const char *slash = strrchr(path, '/');
+    if (!slash) snprintf(out, n, ".");
+    else snprintf(out, n, "%.*s", (int)(slash - path), path);
+}
+
+static SNode *load_rec(const char *path, char (*chain)[PATH_MAX], int depth, ElbowError *err,
+                       const SNode *from);
+
+/* loads the files named by `inc` (a string or list of strings) and merges them into acc */
+static int load_includes(const SNode *inc, const char *including, SNode *acc,
+                         char (*chain)[PATH_MAX], int depth, ElbowError *err) {
+    const SNode *items[64];
+    int n = 0;
+    if (inc->kind == SN_SCALAR) {
+        items[n++] = inc;
+    } else if (inc->kind == SN_SEQ) {
+        for (const SNode *c = inc->child; c && n < 64; c = c->next) items[n++] = c;
+    }
+    if (n == 0 || inc->kind == SN_MAP) {
+        return elbow_fail(err, ELBOW_EXIT_SCENE,
+                          "%s:%d:%d: include: expected a file name or a list of file names",
+                          inc->file, inc->line, inc->col);
+    }
+    for (int i = 0; i < n; i++) {
+        if (items[i]->kind != SN_SCALAR || !items[i]->text[0])
+            return elbow_fail(err, ELBOW_EXIT_SCENE,
+                              "%s:%d:%d: include: expected a file name (a string)",
+                              items[i]->file, items[i]->line, items[i]->col);
+        char dir[PATH_MAX], full[PATH_MAX * 2];
+        dir_of(including, dir, sizeof dir);
+        if (items[i]->text[0] == '/') snprintf(full, sizeof full, "%s", items[i]->text);
+        else snprintf(full, sizeof full, "%s/%s", dir, items[i]->text);
+        SNode *sub = load_rec(full, chain, depth + 1, err, items[i]);
+        if (!sub) return err->code ? err->code : ELBOW_EXIT_SCENE;
+        stree_merge(acc, sub);
+    }
+    return 0;
+}
+
+static SNode *load_rec(const char *path, char (*chain)[PATH_MAX], int depth, ElbowError *err,
+                       const SNode *from) {
+    char real[PATH_MAX];
+    if (!realpath(path, real)) {
+        if (from)
+            elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: include: cannot open '%s' (no such file)",
+                       from->file, from->line, from->col, path);
+        else
+            elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot open scene file (no such file)", path);
+        return NULL;
+    }
+    if (depth >= STREE_MAX_INCLUDE_DEPTH) {
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: include: nested more than %d deep",
+                   from->file, from->line, from->col, STREE_MAX_INCLUDE_DEPTH);
+        return NULL;
+    }
+    for (int i = 0; i < depth; i++) {
+        if (strcmp(chain[i], real) == 0) {
+            elbow_fail(err, ELBOW_EXIT_SCENE,
+                       "%s:%d:%d: include: circular include of '%s' (it includes itself through "
+                       "this chain)",
+                       from->file, from->line, from->col, path);
+            return NULL;
+        }
+    }
+    snprintf(chain[depth], PATH_MAX, "%s", real);
+    SNode *root = load_file_raw(path, err);
+    if (!root) return NULL;
+    if (root->kind != SN_MAP) {
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: a scene file must be a mapping of keys",
+                   path, root->line, root->col);
+        stree_free(root);
+        return NULL;
+    }
+    /* detach include: and merge this file over what it includes */
+    SNode *inc = NULL, **pp = &root->child;
+    while (*pp) {
+        if (strcmp((*pp)->key, "include") == 0) {
+            inc = *pp;
+            *pp = inc->next;
+            inc->next = NULL;
+            break;
+        }
+        pp = &(*pp)->next;
+    }
+    if (!inc) return root;
+    SNode *acc = node_new(SN_MAP, path, 1, 1);
+    if (!acc || load_includes(inc, path, acc, chain, depth, err)) {
+        stree_free(inc);
+        stree_free(acc);
+        stree_free(root);
+        return NULL;
+    }
+    stree_free(inc);
+    stree_merge(acc, root);
+    return acc;
+}
+
+SNode *stree_load(const char *path, ElbowError *err) {
+    char (*chain)[PATH_MAX] = malloc((STREE_MAX_INCLUDE_DEPTH + 1) * sizeof *chain);
+    if (!chain) return NULL;
+    SNode *root = load_rec(path, chain, 0, err, NULL);
+    free(chain);
+    return root;
+}
+
+/* ------------------------------------------------------------------------- --set --- */
+
+int stree_set(SNode *root, const char *assignment, ElbowError *err) {
+    const char *eq = strchr(assignment, '=');
+    char label[512];
+    snprintf(label, sizeof label, "--set %s", assignment);
+    if (!eq || eq == assignment)
+        return elbow_fail(err, ELBOW_EXIT_USAGE,
+                          "--set %s: expected key.path=value, e.g. --set experiment.duration=2",
+                          assignment);
+    const char *value = eq + 1;
+    int value_col = (int)(value - assignment) + 7; /* after "--set " */
+    SNode *val = stree_load_string(label, value, strlen(value), err);
+    if (!val) return err->code;
+    if (!*value) { /* empty value: an empty string, not a mapping */
+        val->kind = SN_SCALAR;
+        val->text = dup_str("", 0);
+    }
+    /* positions inside the one-line value are relative to the value */
+    val->line = 1;
+    val->col = value_col;
+    /* walk/create the dotted path */
+    SNode *cur = root;
+    const char *p = assignment;
+    while (p < eq) {
+        const char *dot = memchr(p, '.', (size_t)(eq - p));
+        const char *end = dot ? dot : eq;
+        if (end == p) {
+            stree_free(val);
+            return elbow_fail(err, ELBOW_EXIT_USAGE, "--set %s: empty key in the path", assignment);
+        }
+        char *key = dup_str(p, (size_t)(end - p));
+        if (cur->kind != SN_MAP) {
+            elbow_fail(err, ELBOW_EXIT_SCENE,
+                       "--set %s: '%s' is inside %s:%d:%d, which is not a mapping", assignment,
+                       key, cur->file, cur->line, cur->col);
+            free(key);
+            stree_free(val);
+            return err->code;
+        }
+        SNode *next = stree_get(cur, key);
+        if (!dot) {
+            val->key = key;
+            val->key_line = 1;
+            val->key_col = (int)(p - assignment) + 7;
+            if (next) stree_merge(next, val);
+            else append_child(cur, val);
+            return 0;
+        }
+        if (!next) {
+            next = node_new(SN_MAP, label, 1, (int)(p - assignment) + 7);
+            next->key = key;
+            next->key_line = 1;
+            next->key_col = next->col;
+            append_child(cur, next);
+        } else {
+            free(key);
+        }
+        cur = next;
+        p = dot + 1;
+    }
+    stree_free(val);
+    return 0;
+}
+
+/* ----------------------------------------------------------------- suggestions --- */
+
+int stree_edit_distance(const char *a, const char *b) {
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63) return 99;
+    int row[64];
+    for (size_t j = 0; j <= lb; j++) row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int prev = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            int cur = row[j];
+            int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            int best = prev + cost;
+            if (row[j] + 1 < best) best = row[j] + 1;
+            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+            row[j] = best;
+            prev = cur;
+        }
+    }
+    return row[lb];
+}
+
+const char *stree_suggest(const char *word, const char *const *candidates, int n) {
+    const char *best = NULL;
+    int bestd = 99;
+    int limit = (int)strlen(word) / 3 + 1;
+    if (limit > 3) limit = 3;
+    for (int i = 0; i < n; i++) {
+        int d = stree_edit_distance(word, candidates[i]);
+        if (d < bestd) {
+            bestd = d;
+            best = candidates[i];
+        }
+    }
+    /* also accept a candidate that contains the word or vice versa (e.g. "flex" -> "flexion_deg") */
+    if (bestd > limit) {
+        for (int i = 0; i < n; i++)
+            if (strlen(word) >= 3 && (strstr(candidates[i], word) || strstr(word, candidates[i])))
+                return candidates[i];
+        return NULL;
+    }
+    return best;
+}

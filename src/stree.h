@@ -1,0 +1,46 @@
+/* STree: a small YAML document tree that remembers where every node came from.
+ *
+ * libfyaml parses each file; we copy its events into this tree so that scene files can
+ * include and override one another (deep merge of mappings) and take `--set key=value`
+ * overrides, while every value still knows its file:line:col for error messages. */
+#ifndef ELBOW_STREE_H
+#define ELBOW_STREE_H
+
+#include "errors.h"
+
+typedef enum { SN_SCALAR = 0, SN_SEQ, SN_MAP } SNodeKind;
+
+typedef struct SNode {
+    SNodeKind kind;
+    char *key;             /* key text when this node is a mapping value, else NULL */
+    int key_line, key_col; /* position of the key (1-based) */
+    char *text;            /* scalar text (SN_SCALAR) */
+    int quoted;            /* scalar was single/double quoted or a block literal */
+    char *file;            /* file (or "--set ...") the node came from; owned */
+    int line, col;         /* position of the value (1-based) */
+    int used;              /* set when the schema walk consumed this node */
+    struct SNode *child;   /* first child (SN_SEQ / SN_MAP) */
+    struct SNode *next;    /* next sibling */
+} SNode;
+
+/* loads a YAML file and its `include:` files (paths relative to the including file),
+ * merged in order with the including file winning. NULL on error (code ELBOW_EXIT_SCENE). */
+SNode *stree_load(const char *path, ElbowError *err);
+/* parses YAML text (for tests and fuzzing); `name` labels positions */
+SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err);
+/* applies a `dotted.key.path=value` override; the value is parsed as YAML */
+int stree_set(SNode *root, const char *assignment, ElbowError *err);
+/* deep merge: mappings merge key by key, anything else in `src` replaces; consumes src */
+void stree_merge(SNode *dst, SNode *src);
+void stree_free(SNode *n);
+
+/* child of a mapping by key (NULL if absent); does not mark it used */
+SNode *stree_get(const SNode *map, const char *key);
+int stree_count(const SNode *n);
+
+/* Levenshtein distance, for did-you-mean suggestions */
+int stree_edit_distance(const char *a, const char *b);
+/* best candidate within a plausible distance of `word`, or NULL */
+const char *stree_suggest(const char *word, const char *const *candidates, int ncandidates);
+
+#endif
