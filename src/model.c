@@ -27,7 +27,9 @@ void model_init(ElbowModel *m) {
     x->duration = 1.0;
     x->timestep = 0.001;
     v3_set(x->gravity, 0.0, -9.81, 0.0);
-    x->erp = 0.2;   /* ODE defaults in double precision */
+    /* ODE's default ERP is 0.2; with dWorldStep and these few bodies 0.8 is stable and keeps
+     * the joint gaps 4x smaller (tests/test_sim.c measures them). CFM: ODE's double default. */
+    x->erp = 0.8;
     x->cfm = 1e-10;
     snprintf(m->output.root, sizeof m->output.root, "out");
     m->output.record_every = 1;

@@ -29,8 +29,8 @@ typedef struct {
 
 /* key path of a child for messages */
 static void child_path(const Walk *w, const char *key, char *out, size_t n) {
-    if (w->path[0]) snprintf(out, n, "%s.%s", w->path, key);
-    else snprintf(out, n, "%s", key);
+    if (w->path[0]) snprintf(out, n, "%.400s.%.150s", w->path, key);
+    else snprintf(out, n, "%.150s", key);
 }
 
 static int fail_at(Walk *w, const SNode *n, const char *key, const char *fmt, const char *detail) {

@@ -349,8 +349,10 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     v3_normalize(s->ulna_axis);
     v3_madd(s->radius_ref_dir, m->flexion_axis, m->pronation_axis, -v3_dot(m->flexion_axis, m->pronation_axis));
     v3_normalize(s->radius_ref_dir);
-    /* joints are made at the mesh pose, where every joint angle is zero */
-    sim_set_coordinates(s, 0.0, d->mesh_pronation, 0.0, 0.0);
+    /* joints are made at flexion 0, pronation 0 (neutral), where every ODE joint angle is
+     * zero: joint angles then equal the coordinates, and stops anywhere in [-180, 180] deg
+     * stay inside ODE's angle range */
+    sim_set_coordinates(s, 0.0, 0.0, 0.0, 0.0);
     double Tw[3], Cw[3], Uw[3], fw[3], pw[3], aw[3], ew[3];
     sim_point_world(s, d->humerus, d->trochlea, Tw);
     sim_point_world(s, d->humerus, d->capitulum, Cw);
@@ -362,9 +364,9 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     dBodyID H = s->body[d->humerus], U = s->body[d->ulna], R = s->body[d->radius];
     const ExperimentDef *x = &m->experiment;
     double flo = d->flexion_min, fhi = d->flexion_max;
-    double plo = d->pronation_min - d->mesh_pronation, phi = d->pronation_max - d->mesh_pronation;
+    double plo = d->pronation_min, phi = d->pronation_max;
     if (x->lock_flexion) flo = fhi = x->lock_flexion_value;
-    if (x->lock_pronation) plo = phi = x->lock_pronation_value - d->mesh_pronation;
+    if (x->lock_pronation) plo = phi = x->lock_pronation_value;
     if (d->humeroulnar == HUMEROULNAR_BALL_AMOTOR) {
         s->joint_humeroulnar = dJointCreateBall(s->world, 0);
         dJointAttach(s->joint_humeroulnar, U, H);
@@ -405,6 +407,10 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         dJointSetHingeAxis(s->joint_radioulnar, pw[0], pw[1], pw[2]);
         set_stop_pair(s->joint_radioulnar, 1, 0, plo, phi);
     }
+    /* the joints holding the forearm on the humerus report their forces */
+    dJointID held[3] = {s->joint_humeroulnar, s->joint_ulna_axial, s->joint_humeroradial};
+    for (int k = 0; k < 3; k++)
+        if (held[k]) dJointSetFeedback(held[k], &s->feedback[k]);
     double f0 = x->lock_flexion ? x->lock_flexion_value : x->initial_flexion;
     double p0 = x->lock_pronation ? x->lock_pronation_value : x->initial_pronation;
     sim_set_coordinates(s, f0, p0, x->lock_flexion ? 0.0 : x->initial_flexion_velocity,
@@ -419,6 +425,27 @@ void sim_destroy(SimState *s) {
         dCloseODE();
     }
     free(s);
+}
+
+void sim_humerus_reaction(const SimState *s, double force[3], double moment[3]) {
+    const ElbowDef *d = &s->model->elbow;
+    dJointID held[3] = {s->joint_humeroulnar, s->joint_ulna_axial, s->joint_humeroradial};
+    double T[3];
+    sim_point_world(s, d->humerus, d->trochlea, T);
+    v3_set(force, 0, 0, 0);
+    v3_set(moment, 0, 0, 0);
+    for (int k = 0; k < 3; k++) {
+        if (!held[k]) continue;
+        dBodyID b1 = dJointGetBody(held[k], 0); /* the ulna or the radius */
+        const dJointFeedback *fb = &s->feedback[k];
+        const dReal *c = dBodyGetPosition(b1);
+        double f[3] = {fb->f1[0], fb->f1[1], fb->f1[2]}, r[3] = {c[0] - T[0], c[1] - T[1], c[2] - T[2]}, rf[3];
+        v3_add(force, force, f);
+        v3_cross(rf, r, f); /* t1 is about body 1's centre of mass; move it to T */
+        moment[0] += fb->t1[0] + rf[0];
+        moment[1] += fb->t1[1] + rf[1];
+        moment[2] += fb->t1[2] + rf[2];
+    }
 }
 
 /* ------------------------------------------------------------------ step --- */

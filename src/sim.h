@@ -27,6 +27,7 @@ typedef struct SimState {
     dJointID joint_humeroradial;     /* ball_amotor: ball at the capitulum */
     dJointID joint_radioulnar;       /* ball_amotor: ball at the DRUJ; hinge: pivot hinge radius/ulna */
     dJointID joint_pronation_limit;  /* ball_amotor: Euler AMotor radius/ulna, pronation stops */
+    dJointFeedback feedback[3];      /* forces of the joints that hold the forearm on the humerus */
     double body_com[ELBOW_MAX_BODIES][3]; /* [m] centre of mass of the body's root, reference frame */
     double ulna_axis[3];             /* unit, reference frame: ulna long axis (T->U) made perpendicular to the flexion axis */
     double radius_ref_dir[3];        /* unit, reference frame: perpendicular to the pronation axis */
@@ -74,6 +75,10 @@ void sim_point_velocity(const SimState *s, int body, const double p_ref[3], doub
 /* force stage: adds a world-frame force at a reference-frame point of a body (any body;
  * welded ones pass it to their root; the kinematic humerus ignores it) */
 void sim_add_force(SimState *s, int body, const double p_ref[3], const double f_world[3]);
+/* reaction of the humerus on the forearm during the last step: total force [N] and its
+ * moment about the trochlea centre [N m], world frame (joint feedback of every joint that
+ * attaches the ulna or radius to the humerus, stops included) */
+void sim_humerus_reaction(const SimState *s, double force[3], double moment_about_trochlea[3]);
 /* world-frame axes in the current pose */
 void sim_flexion_axis_world(const SimState *s, double out[3]);
 void sim_pronation_axis_world(const SimState *s, double out[3]);

@@ -1,0 +1,440 @@
+/* Rigid-body core against physics: degrees of freedom, constraint residuals, the physical
+ * pendulum, energy, statics, hinge vs ball+AMotor, determinism.
+ *
+ *          y                  flexion q_f > 0 about +z (T->C) swings the forearm to +x;
+ *          |                  with gravity along +x the forearm hangs at q_f = 90 deg,
+ *     T----+----C   z         which makes a pendulum free of the 0 deg stop.
+ *          |
+ *          U
+ */
+#include <stdlib.h>
+
+#include "run.h"
+#include "sim.h"
+#include "test.h"
+#include "vec3.h"
+
+#define BARE "tests/scenes/bare_model.yaml"
+
+static ElbowModel g_model;
+
+static int load(const char *scene, const char *const *sets, int nsets) {
+    ElbowError err = {0, ""};
+    model_free(&g_model);
+    if (run_load_model(scene, sets, nsets, &g_model, &err)) {
+        fprintf(stderr, "load failed: %s\n", err.msg);
+        return 1;
+    }
+    return 0;
+}
+
+/* deterministic xorshift in [-1, 1] */
+static double rnd(unsigned long long *st) {
+    *st ^= *st << 13;
+    *st ^= *st >> 7;
+    *st ^= *st << 17;
+    return (double)(*st >> 11) / (double)(1ULL << 52) - 1.0;
+}
+
+/* random smooth pushes on the forearm pieces (ulna, radius, hand): each force component is
+ * scale * sin(w t + phase) with random w in [2, 12] rad/s, at a random fixed point */
+typedef struct {
+    double point[3][3], w[3][3], phase[3][3];
+} Pushes;
+
+static void pushes_init(Pushes *p, unsigned long long seed) {
+    unsigned long long st = seed;
+    for (int k = 0; k < 3; k++) {
+        v3_set(p->point[k], 0.02 * rnd(&st), -0.05 - 0.2 * fabs(rnd(&st)), 0.02 * rnd(&st));
+        for (int c = 0; c < 3; c++) {
+            p->w[k][c] = 7 + 5 * rnd(&st);
+            p->phase[k][c] = ELBOW_PI * rnd(&st);
+        }
+    }
+}
+
+static void random_push(SimState *s, const Pushes *p, double scale) {
+    int bodies[3] = {g_model.elbow.ulna, g_model.elbow.radius, model_find_body(&g_model, "hand")};
+    for (int k = 0; k < 3; k++) {
+        if (bodies[k] < 0) continue;
+        double f[3];
+        for (int c = 0; c < 3; c++) f[c] = scale * sin(p->w[k][c] * s->time + p->phase[k][c]);
+        sim_add_force(s, bodies[k], p->point[k], f);
+    }
+}
+
+/* random forces move only flexion and pronation; residuals stay small */
+static int check_two_dof(const char *mode) {
+    char set_mode[64];
+    snprintf(set_mode, sizeof set_mode, "model.elbow.humeroulnar=%s", mode);
+    const char *sets[] = {set_mode, "experiment.initial.flexion_deg=60", "experiment.gravity=[0,0,0]",
+                          "model.elbow.flexion_damping=0.05", "model.elbow.pronation_damping=0.02"};
+    if (load(BARE, sets, 5)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    Pushes pushes;
+    pushes_init(&pushes, 88172645463325252ULL);
+    double worst_gap = 0, worst_axial = 0, worst_varus = 0, worst_wu = 0, worst_wr = 0;
+    double qfmin = 1e9, qfmax = -1e9, pmin = 1e9, pmax = -1e9;
+    for (int i = 0; i < 3000; i++) {
+        random_push(s, &pushes, 1.0);
+        ENSURE(sim_step(s) == 0);
+        worst_gap = fmax(worst_gap, fmax(s->residual_eq3, fmax(s->residual_eq4, s->residual_eq5)));
+        worst_axial = fmax(worst_axial, fabs(s->residual_eq6));
+        worst_varus = fmax(worst_varus, fabs(s->ulna_varus));
+        /* the ulna turns only about the flexion axis; the radius adds only a spin about the
+         * pronation axis: no third rotational freedom */
+        double fw[3], pw[3], c[3];
+        sim_flexion_axis_world(s, fw);
+        sim_pronation_axis_world(s, pw);
+        const dReal *wu = dBodyGetAngularVel(s->body[g_model.elbow.ulna]);
+        const dReal *wr = dBodyGetAngularVel(s->body[g_model.elbow.radius]);
+        double wuv[3] = {wu[0], wu[1], wu[2]}, rel[3] = {wr[0] - wu[0], wr[1] - wu[1], wr[2] - wu[2]};
+        v3_cross(c, wuv, fw);
+        worst_wu = fmax(worst_wu, v3_norm(c));
+        v3_cross(c, rel, pw);
+        worst_wr = fmax(worst_wr, v3_norm(c));
+        qfmin = qfmin < s->flexion ? qfmin : s->flexion;
+        qfmax = qfmax > s->flexion ? qfmax : s->flexion;
+        pmin = pmin < s->pronation ? pmin : s->pronation;
+        pmax = pmax > s->pronation ? pmax : s->pronation;
+    }
+    printf("  %s: flexion %.1f..%.1f deg, pronation %.1f..%.1f deg; worst gap %.3g m, axial %.3g rad, "
+           "varus %.3g rad, off-axis spin ulna %.3g radius %.3g rad/s\n",
+           mode, RAD2DEG(qfmin), RAD2DEG(qfmax), RAD2DEG(pmin), RAD2DEG(pmax), worst_gap, worst_axial,
+           worst_varus, worst_wu, worst_wr);
+    /* the pushes really moved both coordinates */
+    ENSURE(qfmax - qfmin > DEG2RAD(10));
+    ENSURE(pmax - pmin > DEG2RAD(10));
+    ENSURE(worst_gap < 1e-6);
+    ENSURE(worst_axial < 1e-6);
+    ENSURE(worst_varus < 1e-5);
+    /* what remains off-axis is the constraint stabilisation's correction velocity,
+     * about erp * gap / (dt * lever) = 0.8 * 5e-7 / (1e-3 * 0.2) = 2e-3 rad/s */
+    ENSURE(worst_wu < 5e-3);
+    ENSURE(worst_wr < 5e-3);
+    sim_destroy(s);
+    return 0;
+}
+
+static int test_two_dof_ball_amotor(void) { return check_two_dof("ball_amotor"); }
+static int test_two_dof_hinge(void) { return check_two_dof("hinge"); }
+
+/* the two humeroulnar formulations move the same under the same pushes */
+static int test_hinge_equals_ball_amotor(void) {
+    double traj[2][1100][2];
+    for (int mode = 0; mode < 2; mode++) {
+        const char *sets[] = {mode ? "model.elbow.humeroulnar=hinge" : "model.elbow.humeroulnar=ball_amotor",
+                              "experiment.initial.flexion_deg=70", "experiment.initial.pronation_deg=10",
+                              "experiment.gravity=[0,0,0]", "model.elbow.pronation_limits_deg=[-175,175]",
+                              "model.elbow.flexion_limits_deg=[-90,180]"};
+        /* stops open: the formulations differ only in how a stop is made (hinge stop vs Euler
+         * AMotor stop); test_limits_and_locks covers those */
+        if (load(BARE, sets, 6)) return 1;
+        ElbowError err = {0, ""};
+        SimState *s = sim_create(&g_model, &err);
+        ENSURE(s);
+        Pushes pushes;
+        pushes_init(&pushes, 1234567ULL);
+        for (int i = 0; i < 1100; i++) {
+            random_push(s, &pushes, 1.0);
+            if (sim_step(s)) fprintf(stderr, "%s\n", s->fault_msg);
+            ENSURE(s->fault == 0);
+            traj[mode][i][0] = s->flexion;
+            traj[mode][i][1] = s->pronation;
+        }
+        sim_destroy(s);
+    }
+    double worst = 0;
+    for (int i = 0; i < 1100; i++) {
+        for (int k = 0; k < 2; k++) worst = fmax(worst, fabs(traj[0][i][k] - traj[1][i][k]));
+        if (getenv("ELBOW_TEST_VERBOSE") && i % 100 == 0)
+            printf("   t=%.2f  ball %.4f %.4f  hinge %.4f %.4f\n", i * 0.001, RAD2DEG(traj[0][i][0]),
+                   RAD2DEG(traj[0][i][1]), RAD2DEG(traj[1][i][0]), RAD2DEG(traj[1][i][1]));
+    }
+    printf("  largest difference over 1.1 s: %.3g deg (flexion %.1f -> %.1f deg)\n", RAD2DEG(worst),
+           RAD2DEG(traj[0][0][0]), RAD2DEG(traj[0][1099][0]));
+    ENSURE(fabs(traj[0][1099][0] - traj[0][0][0]) > DEG2RAD(30)); /* it moved */
+    ENSURE(fabs(traj[0][1099][1] - traj[0][0][1]) > DEG2RAD(90));
+    ENSURE(worst < DEG2RAD(0.001));
+    return 0;
+}
+
+/* the forearm as a physical pendulum in its current pose (pronation locked): moment of
+ * inertia about the world flexion axis, total mass, COM distance from the axis, and the
+ * flexion angle at which the COM hangs straight along gravity */
+static void pendulum_constants(const SimState *s, double *I_axis, double *m_total, double *d_com,
+                               double *q_eq) {
+    const ElbowModel *m = s->model;
+    double f[3], T[3];
+    sim_flexion_axis_world(s, f);
+    sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, T);
+    double I = 0, M = 0, mc[3] = {0, 0, 0};
+    for (int i = 0; i < m->nbodies; i++) {
+        if (i == m->elbow.humerus || !s->body[i]) continue;
+        dMass dm;
+        dBodyGetMass(s->body[i], &dm);
+        const dReal *Rb = dBodyGetRotation(s->body[i]), *x = dBodyGetPosition(s->body[i]);
+        double fb[3], Ifb[3];
+        /* f in body axes, then f . I f */
+        for (int k = 0; k < 3; k++) fb[k] = Rb[0 * 4 + k] * f[0] + Rb[1 * 4 + k] * f[1] + Rb[2 * 4 + k] * f[2];
+        for (int k = 0; k < 3; k++) Ifb[k] = dm.I[k * 4 + 0] * fb[0] + dm.I[k * 4 + 1] * fb[1] + dm.I[k * 4 + 2] * fb[2];
+        double r[3] = {x[0] - T[0], x[1] - T[1], x[2] - T[2]}, c[3];
+        v3_cross(c, r, f);
+        I += v3_dot(fb, Ifb) + dm.mass * v3_dot(c, c);
+        M += dm.mass;
+        v3_madd(mc, mc, r, dm.mass);
+    }
+    v3_scale(mc, mc, 1.0 / M);
+    double u[3], g[3], c[3];
+    v3_madd(u, mc, f, -v3_dot(mc, f)); /* COM offset perpendicular to the axis */
+    *d_com = v3_normalize(u);
+    v3_copy(g, m->experiment.gravity);
+    v3_madd(g, g, f, -v3_dot(g, f));
+    v3_normalize(g);
+    v3_cross(c, u, g);
+    *q_eq = s->flexion + atan2(v3_dot(c, f), v3_dot(u, g));
+    *I_axis = I;
+    *m_total = M;
+}
+
+/* period from upward zero crossings of (flexion - centre), averaged over whole periods */
+static double measure_period(SimState *s, double centre, double seconds, double *energy_drift) {
+    double prev = s->flexion - centre, first = -1, last = -1;
+    double e0 = s->kinetic_energy + s->potential_energy;
+    int crossings = 0;
+    long n = (long)(seconds / s->model->experiment.timestep);
+    *energy_drift = 0;
+    for (long i = 0; i < n; i++) {
+        double t0 = s->time;
+        if (sim_step(s)) return -1;
+        double e = s->kinetic_energy + s->potential_energy - s->work_in;
+        *energy_drift = fmax(*energy_drift, fabs(e - e0));
+        double cur = s->flexion - centre;
+        if (prev < 0 && cur >= 0) {
+            double tc = t0 + s->model->experiment.timestep * (-prev / (cur - prev));
+            if (first < 0) first = tc;
+            last = tc;
+            crossings++;
+        }
+        prev = cur;
+    }
+    return crossings >= 3 ? (last - first) / (crossings - 1) : -1;
+}
+
+/* complete elliptic integral of the first kind K(k) by the arithmetic-geometric mean */
+static double ellip_k(double k) {
+    double a = 1, b = sqrt(1 - k * k);
+    for (int i = 0; i < 30; i++) {
+        double an = 0.5 * (a + b);
+        b = sqrt(a * b);
+        a = an;
+    }
+    return ELBOW_PI / (2 * a);
+}
+
+/* gravity anterior (+x): the forearm hangs near 90 deg flexion, clear of the 0 deg stop.
+ * Pronation is locked, so the forearm is one rigid physical pendulum. */
+static int pendulum_case(double release_offset_deg, const char *mode, double *rel_err,
+                         double *drift_frac) {
+    char set_mode[64];
+    snprintf(set_mode, sizeof set_mode, "model.elbow.humeroulnar=%s", mode);
+    const char *sets[] = {"experiment.gravity=[9.81,0,0]", "experiment.lock.pronation_deg=0",
+                          "model.elbow.flexion_limits_deg=[-60,180]", "experiment.duration=10", set_mode};
+    if (load(BARE, sets, 5)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    double I, M, d, qeq;
+    pendulum_constants(s, &I, &M, &d, &qeq);
+    double q0 = qeq + DEG2RAD(release_offset_deg);
+    sim_set_coordinates(s, q0, 0.0, 0.0, 0.0);
+    double A = fabs(q0 - qeq);
+    double T_pred = 4 * sqrt(I / (M * 9.81 * d)) * ellip_k(sin(A / 2));
+    double drift;
+    double T_meas = measure_period(s, qeq, 8.0, &drift);
+    double swing_energy = M * 9.81 * d * (1 - cos(A)); /* exchanged between KE and PE */
+    printf("  %s, amplitude %.1f deg about %.2f deg: I = %.5f kg m^2, m = %.4f kg, d = %.4f m; "
+           "period %.5f s predicted, %.5f s measured; energy drift %.3g J of %.3g J\n",
+           mode, RAD2DEG(A), RAD2DEG(qeq), I, M, d, T_pred, T_meas, drift, swing_energy);
+    ENSURE(T_meas > 0);
+    *rel_err = fabs(T_meas - T_pred) / T_pred;
+    *drift_frac = drift / swing_energy;
+    sim_destroy(s);
+    return 0;
+}
+
+static int test_pendulum_small_amplitude(void) {
+    double e, drift;
+    for (int mode = 0; mode < 2; mode++) {
+        if (pendulum_case(3.0, mode ? "hinge" : "ball_amotor", &e, &drift)) return 1;
+        ENSURE(e < 0.005);
+    }
+    return 0;
+}
+
+/* released from the horizontal (90 deg from hanging): the large-amplitude period
+ * 4 sqrt(I/mgd) K(sin(A/2)), and total energy over 5 s of swinging */
+static int test_pendulum_from_horizontal_and_energy(void) {
+    double e, drift;
+    if (pendulum_case(-86.0, "ball_amotor", &e, &drift)) return 1;
+    ENSURE(e < 0.005);
+    ENSURE(drift < 0.005);
+    return 0;
+}
+
+/* a locked elbow holding a weight: reaction force and moment from statics */
+static int test_static_load_reaction(void) {
+    const char *sets[] = {"experiment.lock.flexion_deg=90", "experiment.lock.pronation_deg=0",
+                          "experiment.loads.weight.body=hand", "experiment.loads.weight.point=[0,-0.33,0.01]",
+                          "experiment.loads.weight.weight_kg=2"};
+    for (int mode = 0; mode < 2; mode++) {
+        const char *sets2[6];
+        for (int k = 0; k < 5; k++) sets2[k] = sets[k];
+        sets2[5] = mode ? "model.elbow.humeroulnar=hinge" : "model.elbow.humeroulnar=ball_amotor";
+        if (load(BARE, sets2, 6)) return 1;
+        ElbowError err = {0, ""};
+        SimState *s = sim_create(&g_model, &err);
+        ENSURE(s);
+        for (int i = 0; i < 500; i++) ENSURE(sim_step(s) == 0);
+        double F[3], Mo[3];
+        sim_humerus_reaction(s, F, Mo);
+        /* statics: reaction = -(sum of weights + load); moment about T = -(sum r x w) */
+        const ElbowModel *m = &g_model;
+        double W[3] = {0, 0, 0}, MW[3] = {0, 0, 0}, T[3], x[3], r[3], c[3], w[3];
+        sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, T);
+        for (int i = 0; i < m->nbodies; i++) {
+            if (i == m->elbow.humerus) continue;
+            v3_scale(w, m->experiment.gravity, m->own_mass[i].mass);
+            sim_point_world(s, i, m->own_mass[i].com, x);
+            v3_sub(r, x, T);
+            v3_cross(c, r, w);
+            v3_add(W, W, w);
+            v3_add(MW, MW, c);
+        }
+        const LoadDef *l = &m->loads[0];
+        sim_point_world(s, l->body, l->point, x);
+        v3_sub(r, x, T);
+        v3_cross(c, r, l->force);
+        v3_add(W, W, l->force);
+        v3_add(MW, MW, c);
+        printf("  %s: reaction (%.4f, %.4f, %.4f) N vs statics (%.4f, %.4f, %.4f); moment z %.4f vs %.4f N m\n",
+               mode ? "hinge" : "ball_amotor", F[0], F[1], F[2], -W[0], -W[1], -W[2], Mo[2], -MW[2]);
+        for (int k = 0; k < 3; k++) {
+            ENSURE_NEAR(F[k], -W[k], 1e-3 * v3_norm(W));
+            ENSURE_NEAR(Mo[k], -MW[k], 1e-3 * v3_norm(MW));
+        }
+        ENSURE_NEAR(s->flexion, DEG2RAD(90), 1e-6);
+        sim_destroy(s);
+    }
+    return 0;
+}
+
+/* the same scene twice gives bit-identical trajectories */
+static int test_determinism(void) {
+    double a[3], b[3];
+    for (int r = 0; r < 2; r++) {
+        const char *sets[] = {"experiment.initial.flexion_deg=90"};
+        if (load(BARE, sets, 1)) return 1;
+        ElbowError err = {0, ""};
+        SimState *s = sim_create(&g_model, &err);
+        ENSURE(s);
+        for (int i = 0; i < 1500; i++) ENSURE(sim_step(s) == 0);
+        double *o = r ? b : a;
+        o[0] = s->flexion;
+        o[1] = s->pronation;
+        o[2] = s->kinetic_energy;
+        sim_destroy(s);
+    }
+    ENSURE(memcmp(a, b, sizeof a) == 0);
+    return 0;
+}
+
+/* released forearm hanging under gravity falls towards extension, flexion decreasing */
+static int test_gravity_sign(void) {
+    if (load(BARE, NULL, 0)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    ENSURE_NEAR(s->flexion, DEG2RAD(90), 1e-12);
+    ENSURE_NEAR(s->forearm_elevation, 0, 0.05);
+    for (int i = 0; i < 100; i++) ENSURE(sim_step(s) == 0);
+    ENSURE(s->flexion < DEG2RAD(89));
+    ENSURE(s->flexion_rate < 0);
+    sim_destroy(s);
+    return 0;
+}
+
+/* the pronation sign: at neutral the radial styloid is anterior of the ulnar head; pronating
+ * carries the distal radius from lateral towards anterior (and on to medial) */
+static int test_pronation_sign(void) {
+    if (load(BARE, NULL, 0)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    const double styloid[3] = {0, -0.25, 0.03};
+    double x[3];
+    sim_set_coordinates(s, 0, DEG2RAD(-90), 0, 0); /* anatomical position: supinated */
+    sim_point_world(s, g_model.elbow.radius, styloid, x);
+    ENSURE(x[2] > 0.02);               /* lateral */
+    ENSURE_NEAR(s->pronation, DEG2RAD(-90), 1e-9);
+    sim_set_coordinates(s, 0, 0, 0, 0); /* neutral */
+    sim_point_world(s, g_model.elbow.radius, styloid, x);
+    ENSURE(x[0] > 0.02);               /* anterior */
+    ENSURE_NEAR(s->pronation, 0, 1e-9);
+    sim_set_coordinates(s, DEG2RAD(30), DEG2RAD(45), 0, 0);
+    ENSURE_NEAR(s->flexion, DEG2RAD(30), 1e-9);
+    ENSURE_NEAR(s->pronation, DEG2RAD(45), 1e-9);
+    ENSURE(s->residual_eq3 < 1e-12 && s->residual_eq4 < 1e-12 && s->residual_eq5 < 1e-12);
+    sim_destroy(s);
+    return 0;
+}
+
+/* a lock holds flexion under gravity; a supinating torque drives pronation onto its
+ * -85 deg stop, which holds it; a flexing torque stops at 145 deg */
+static int test_limits_and_locks(void) {
+    for (int mode = 0; mode < 2; mode++) {
+        const char *sets[] = {"experiment.lock.flexion_deg=90", "experiment.initial.pronation_deg=0",
+                              mode ? "model.elbow.humeroulnar=hinge" : "model.elbow.humeroulnar=ball_amotor"};
+        if (load(BARE, sets, 3)) return 1;
+        ElbowError err = {0, ""};
+        SimState *s = sim_create(&g_model, &err);
+        ENSURE(s);
+        double pmin = 1;
+        for (int i = 0; i < 3000; i++) {
+            double pw[3];
+            sim_pronation_axis_world(s, pw);
+            dBodyAddTorque(s->body[g_model.elbow.radius], -0.5 * pw[0], -0.5 * pw[1], -0.5 * pw[2]);
+            ENSURE(sim_step(s) == 0);
+            ENSURE_NEAR(s->flexion, DEG2RAD(90), 1e-5);
+            pmin = fmin(pmin, s->pronation);
+        }
+        printf("  %s: supinating torque: pronation min %.3f deg, final %.3f deg (stop at -85)\n",
+               mode ? "hinge" : "ball_amotor", RAD2DEG(pmin), RAD2DEG(s->pronation));
+        ENSURE(pmin > DEG2RAD(-85.5));
+        ENSURE_NEAR(s->pronation, DEG2RAD(-85), DEG2RAD(0.05));
+        sim_destroy(s);
+        /* flexion stop */
+        const char *sets2[] = {"experiment.gravity=[0,0,0]", sets[2]};
+        if (load(BARE, sets2, 2)) return 1;
+        s = sim_create(&g_model, &err);
+        ENSURE(s);
+        for (int i = 0; i < 3000; i++) {
+            double fw[3];
+            sim_flexion_axis_world(s, fw);
+            dBodyAddTorque(s->body[g_model.elbow.ulna], 2 * fw[0], 2 * fw[1], 2 * fw[2]);
+            ENSURE(sim_step(s) == 0);
+        }
+        printf("  %s: flexing torque: flexion final %.3f deg (stop at 145)\n", mode ? "hinge" : "ball_amotor",
+               RAD2DEG(s->flexion));
+        ENSURE_NEAR(s->flexion, DEG2RAD(145), DEG2RAD(0.05));
+        sim_destroy(s);
+    }
+    return 0;
+}
+
+TEST_MAIN(test_gravity_sign, test_pronation_sign, test_two_dof_ball_amotor, test_two_dof_hinge,
+          test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
+          test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
+          test_determinism)
