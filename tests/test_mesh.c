@@ -1,3 +1,563 @@
+/* test_mesh: mesh loading and solid checks (src/mesh.c), mass properties (src/massprops.c)
+ * against closed forms, and the shipped bone meshes (meshes/, from tools/meshgen.c).
+ * Test meshes are written at run time into a mkdtemp directory under /tmp, removed at exit.
+ * Runs from the repository root (CTest WORKING_DIRECTORY). */
+#define _POSIX_C_SOURCE 200809L
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <ode/ode.h>
+
+#include "massprops.h"
+#include "mesh.h"
 #include "test.h"
-static int placeholder(void) { return 0; }
-TEST_MAIN(placeholder)
+#include "vec3.h"
+
+/* ---- temp files ---------------------------------------------------------------------- */
+
+static char g_dir[64];
+static char g_files[64][128];
+static int g_nfiles;
+
+static void cleanup_tmp(void) {
+    for (int i = 0; i < g_nfiles; i++) unlink(g_files[i]);
+    if (g_dir[0]) rmdir(g_dir);
+}
+
+/* full path of a new temp file named name (registered for removal at exit) */
+static const char *tmp_path(const char *name) {
+    if (!g_dir[0]) {
+        strcpy(g_dir, "/tmp/elbow_test_mesh_XXXXXX");
+        if (!mkdtemp(g_dir)) {
+            perror("mkdtemp");
+            exit(2);
+        }
+        atexit(cleanup_tmp);
+    }
+    if (g_nfiles >= 64) exit(2);
+    snprintf(g_files[g_nfiles], sizeof g_files[0], "%s/%s", g_dir, name);
+    return g_files[g_nfiles++];
+}
+
+/* writes an OBJ (0-based triangles in tri); returns 0 on success */
+static int write_obj(const char *path, const double *v, int nv, const int *tri, int nt) {
+    FILE *fp = fopen(path, "w");
+    if (!fp) return 1;
+    for (int i = 0; i < nv; i++) fprintf(fp, "v %.17g %.17g %.17g\n", v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    for (int t = 0; t < nt; t++) fprintf(fp, "f %d %d %d\n", tri[3 * t] + 1, tri[3 * t + 1] + 1, tri[3 * t + 2] + 1);
+    return fclose(fp) != 0;
+}
+
+/* ---- test solids --------------------------------------------------------------------- */
+
+/* box a x b x c centred at the origin, times s: 8 vertices, 12 CCW triangles */
+static void make_box(double a, double b, double c, double s, double v[24], int tri[36]) {
+    for (int i = 0; i < 8; i++) {
+        v[3 * i + 0] = s * ((i & 1) ? 0.5 * a : -0.5 * a);
+        v[3 * i + 1] = s * ((i & 2) ? 0.5 * b : -0.5 * b);
+        v[3 * i + 2] = s * ((i & 4) ? 0.5 * c : -0.5 * c);
+    }
+    static const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (int q = 0; q < 6; q++) {
+        int *t = &tri[6 * q];
+        t[0] = quads[q][0]; t[1] = quads[q][1]; t[2] = quads[q][2];
+        t[3] = quads[q][0]; t[4] = quads[q][2]; t[5] = quads[q][3];
+    }
+}
+
+#define PRISM_N 64
+#define PRISM_NV (2 * PRISM_N + 2)
+#define PRISM_NT (4 * PRISM_N)
+/* regular n-gon prism, circumradius r, along y from -L/2 to L/2; cap centres 0 and nv-1.
+ * Triangles: bottom fan, sides, top fan (the top fan is the last PRISM_N triangles). */
+static void make_prism(double r, double L, double v[3 * PRISM_NV], int tri[3 * PRISM_NT]) {
+    v[0] = 0; v[1] = -0.5 * L; v[2] = 0;
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < PRISM_N; j++) {
+            double th = 2.0 * ELBOW_PI * j / PRISM_N;
+            double *q = &v[3 * (1 + i * PRISM_N + j)];
+            q[0] = r * cos(th);
+            q[1] = i ? 0.5 * L : -0.5 * L;
+            q[2] = r * sin(th);
+        }
+    double *top = &v[3 * (PRISM_NV - 1)];
+    top[0] = 0; top[1] = 0.5 * L; top[2] = 0;
+    int k = 0;
+#define R_(i, j) (1 + (i) * PRISM_N + ((j) % PRISM_N))
+    for (int j = 0; j < PRISM_N; j++) { tri[k++] = 0; tri[k++] = R_(0, j); tri[k++] = R_(0, j + 1); }
+    for (int j = 0; j < PRISM_N; j++) {
+        tri[k++] = R_(0, j); tri[k++] = R_(1, j); tri[k++] = R_(1, j + 1);
+        tri[k++] = R_(0, j); tri[k++] = R_(1, j + 1); tri[k++] = R_(0, j + 1);
+    }
+    for (int j = 0; j < PRISM_N; j++) { tri[k++] = R_(1, j); tri[k++] = PRISM_NV - 1; tri[k++] = R_(1, j + 1); }
+#undef R_
+}
+
+/* largest |entry| of an inertia 6-vector's diagonal */
+static double max_moment(const double I[6]) { return fmax(fabs(I[0]), fmax(fabs(I[1]), fabs(I[2]))); }
+
+/* R D R^T as a 6-vector (Ixx Iyy Izz Ixy Ixz Iyz) for D = diag(d) */
+static void rotate_diag(const double R[9], const double d[3], double out[6]) {
+    double A[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            double s = 0.0;
+            for (int k = 0; k < 3; k++) s += R[3 * i + k] * d[k] * R[3 * j + k];
+            A[3 * i + j] = s;
+        }
+    out[0] = A[0]; out[1] = A[4]; out[2] = A[8]; out[3] = A[1]; out[4] = A[2]; out[5] = A[5];
+}
+
+static const double BOX_A = 0.25, BOX_B = 0.125, BOX_C = 0.5; /* exact in float (assimp) */
+static const double DENSITY = 1100.0;
+/* ODE 0.16's dMassSetTrimesh works on single-precision copies of the vertices (OPCODE):
+ * a box whose rotated vertices are not float-exact comes out ~5e-8 light (an axis-aligned
+ * float-exact one is exact). Mass against a closed form is therefore held to 2e-7, not 1e-9;
+ * comparisons that do not go through ODE keep 1e-9 or tighter. */
+#define ODE_MASS_REL 2e-7
+
+static MeshPlacement test_placement(void) {
+    MeshPlacement pl = mesh_placement_default();
+    v3_set(pl.translation, 0.1, 0.05, 0.02);
+    v3_set(pl.rotation_deg, 10.0, 20.0, 30.0);
+    return pl;
+}
+
+/* ---- 1. placed box against the closed form ------------------------------------------- */
+
+static int test_box_closed_form(void) {
+    dInitODE2(0);
+    double v[24];
+    int tri[36];
+    make_box(BOX_A, BOX_B, BOX_C, 1.0, v, tri);
+    const char *path = tmp_path("box.obj");
+    ENSURE(write_obj(path, v, 8, tri, 12) == 0);
+    MeshPlacement pl = test_placement();
+    Mesh m;
+    char err[512];
+    ENSURE(mesh_load(path, &pl, &m, err, sizeof err) == 0);
+    ENSURE(m.nvertices == 8 && m.ntriangles == 12);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) == 0);
+    ENSURE_REL(mesh_signed_volume(&m), BOX_A * BOX_B * BOX_C, 1e-12);
+    MassProps p;
+    ENSURE(massprops_from_mesh(&m, DENSITY, &p, err, sizeof err) == 0);
+    double mass = DENSITY * BOX_A * BOX_B * BOX_C;
+    ENSURE_REL(p.mass, mass, ODE_MASS_REL);
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(p.com[k], pl.translation[k], 1e-9);
+    double R[9], d[3] = {mass * (BOX_B * BOX_B + BOX_C * BOX_C) / 12.0, mass * (BOX_A * BOX_A + BOX_C * BOX_C) / 12.0,
+                         mass * (BOX_A * BOX_A + BOX_B * BOX_B) / 12.0};
+    m3_from_xyz_body(R, DEG2RAD(pl.rotation_deg[0]), DEG2RAD(pl.rotation_deg[1]), DEG2RAD(pl.rotation_deg[2]));
+    double I[6];
+    rotate_diag(R, d, I);
+    double tol = 1e-6 * max_moment(I);
+    for (int k = 0; k < 6; k++) ENSURE_NEAR(p.inertia[k], I[k], tol);
+    ENSURE(fabs(I[3]) > 100.0 * tol && fabs(I[4]) > 100.0 * tol && fabs(I[5]) > 100.0 * tol); /* really rotated */
+    /* principal moments are the box's, whatever the rotation */
+    double e[3];
+    massprops_principal(&p, e);
+    double ds[3] = {d[0], d[1], d[2]};
+    for (int i = 0; i < 2; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (ds[j] < ds[i]) { double t = ds[i]; ds[i] = ds[j]; ds[j] = t; }
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(e[k], ds[k], tol);
+    /* the dMass handed to ODE carries the same numbers */
+    dMass dm;
+    massprops_to_dmass(&p, &dm);
+    ENSURE_NEAR(dm.I[1], I[3], tol);
+    ENSURE_NEAR(dm.I[2], I[4], tol);
+    ENSURE_NEAR(dm.I[6], I[5], tol);
+    mesh_free(&m);
+    dCloseODE();
+    return 0;
+}
+
+/* ---- 2. 64-gon prism: exact prism formulas and the cylinder limit --------------------- */
+
+static int test_prism_cylinder(void) {
+    dInitODE2(0);
+    const double r = 0.015, L = 0.26;
+    double v[3 * PRISM_NV];
+    int tri[3 * PRISM_NT];
+    make_prism(r, L, v, tri);
+    const char *path = tmp_path("prism.obj");
+    ENSURE(write_obj(path, v, PRISM_NV, tri, PRISM_NT) == 0);
+    Mesh m;
+    char err[512];
+    ENSURE(mesh_load(path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) == 0);
+    MassProps p;
+    ENSURE(massprops_from_mesh(&m, DENSITY, &p, err, sizeof err) == 0);
+    /* exact regular n-gon prism: area A = n r^2 sin(a)/2, polar moment J = n r^4 sin(a)(2 + cos a)/12 */
+    const double a = 2.0 * ELBOW_PI / PRISM_N;
+    double A = 0.5 * PRISM_N * r * r * sin(a), J = PRISM_N * pow(r, 4) * sin(a) * (2.0 + cos(a)) / 12.0;
+    double mass = DENSITY * A * L, Iax = DENSITY * L * J, Itr = mass * L * L / 12.0 + 0.5 * DENSITY * L * J;
+    ENSURE_REL(p.mass, mass, 1e-6);
+    ENSURE_REL(p.inertia[1], Iax, 1e-6);
+    ENSURE_REL(p.inertia[0], Itr, 1e-6);
+    ENSURE_REL(p.inertia[2], Itr, 1e-6);
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(p.com[k], 0.0, 1e-9);
+    for (int k = 3; k < 6; k++) ENSURE_NEAR(p.inertia[k], 0.0, 1e-6 * Itr);
+    /* true cylinder: mass and transverse within 0.2 %; the axial moment of the inscribed
+     * 64-gon is low by a^2/3 = 0.32 %, so it gets 0.4 % */
+    double mc = DENSITY * ELBOW_PI * r * r * L;
+    ENSURE_REL(p.mass, mc, 2e-3);
+    ENSURE_REL(p.inertia[0], mc * (3.0 * r * r + L * L) / 12.0, 2e-3);
+    ENSURE_REL(p.inertia[1], 0.5 * mc * r * r, 4e-3);
+    ENSURE(p.inertia[1] < 0.5 * mc * r * r); /* inscribed: strictly below */
+    mesh_free(&m);
+    dCloseODE();
+    return 0;
+}
+
+/* ---- 3. invalid meshes and files ----------------------------------------------------- */
+
+static int test_rejects_bad_meshes(void) {
+    double v[3 * PRISM_NV];
+    int tri[3 * PRISM_NT];
+    make_prism(0.015, 0.26, v, tri);
+    Mesh m;
+    char err[512];
+
+    /* open: top cap missing */
+    const char *open_path = tmp_path("open.obj");
+    ENSURE(write_obj(open_path, v, PRISM_NV, tri, PRISM_NT - PRISM_N) == 0);
+    ENSURE(mesh_load(open_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "open") != NULL);
+    mesh_free(&m);
+
+    /* flipped winding */
+    int flipped[3 * PRISM_NT];
+    for (int t = 0; t < PRISM_NT; t++) {
+        flipped[3 * t] = tri[3 * t];
+        flipped[3 * t + 1] = tri[3 * t + 2];
+        flipped[3 * t + 2] = tri[3 * t + 1];
+    }
+    const char *flip_path = tmp_path("flipped.obj");
+    ENSURE(write_obj(flip_path, v, PRISM_NV, flipped, PRISM_NT) == 0);
+    ENSURE(mesh_load(flip_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "inverted") != NULL);
+    mesh_free(&m);
+    /* ... and the same mesh unflipped passes (the checks above are not always-fail) */
+    const char *good_path = tmp_path("good_prism.obj");
+    ENSURE(write_obj(good_path, v, PRISM_NV, tri, PRISM_NT) == 0);
+    ENSURE(mesh_load(good_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) == 0);
+    mesh_free(&m);
+
+    /* one triangle of the side used twice in the same direction: inconsistent winding */
+    int dup[3 * PRISM_NT];
+    memcpy(dup, tri, sizeof dup);
+    int s0 = 3 * PRISM_N; /* first side triangle, replace its partner quad half by a copy */
+    dup[s0 + 3] = tri[s0 + 0]; dup[s0 + 4] = tri[s0 + 1]; dup[s0 + 5] = tri[s0 + 2];
+    const char *dup_path = tmp_path("dup.obj");
+    ENSURE(write_obj(dup_path, v, PRISM_NV, dup, PRISM_NT) == 0);
+    ENSURE(mesh_load(dup_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) != 0);
+    mesh_free(&m);
+
+    /* degenerate: a closed box plus a closed zero-area sliver (0, 1, mid(0,1)) both ways */
+    double bv[27];
+    int bt[42];
+    make_box(BOX_A, BOX_B, BOX_C, 1.0, bv, bt);
+    for (int k = 0; k < 3; k++) bv[24 + k] = 0.5 * (bv[k] + bv[3 + k]);
+    int extra[6] = {0, 1, 8, 0, 8, 1};
+    memcpy(&bt[36], extra, sizeof extra);
+    Mesh d;
+    memset(&d, 0, sizeof d);
+    d.vertices = bv;
+    d.indices = (uint32_t *)malloc(sizeof(uint32_t) * 42);
+    ENSURE(d.indices != NULL);
+    for (int k = 0; k < 42; k++) d.indices[k] = (uint32_t)bt[k];
+    d.nvertices = 9;
+    d.ntriangles = 14;
+    for (int k = 0; k < 3; k++) {
+        d.bbox_min[k] = -0.5 * (k == 0 ? BOX_A : k == 1 ? BOX_B : BOX_C);
+        d.bbox_max[k] = -d.bbox_min[k];
+    }
+    int rc = mesh_check_solid(&d, err, sizeof err);
+    d.ntriangles = 12; /* without the sliver: valid */
+    int rc_box = mesh_check_solid(&d, err + 256, sizeof err - 256);
+    d.ntriangles = 14;
+    mesh_check_solid(&d, err, 256);
+    free(d.indices);
+    ENSURE(rc != 0);
+    ENSURE(strstr(err, "degenerate") != NULL);
+    ENSURE(rc_box == 0);
+
+    /* zero-volume sheet: a triangle and its reverse (closed, consistently paired) */
+    double sv[9] = {0, 0, 0, 0.1, 0, 0, 0, 0.1, 0};
+    int st[6] = {0, 1, 2, 0, 2, 1};
+    const char *sheet_path = tmp_path("sheet.obj");
+    ENSURE(write_obj(sheet_path, sv, 3, st, 2) == 0);
+    ENSURE(mesh_load(sheet_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(mesh_check_solid(&m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "zero volume") != NULL);
+    MassProps p;
+    dInitODE2(0);
+    ENSURE(massprops_from_mesh(&m, DENSITY, &p, err, sizeof err) != 0); /* not physical either */
+    ENSURE(p.mass == 0.0);
+    dCloseODE();
+    mesh_free(&m);
+
+    /* missing file */
+    const char *missing = "/tmp/elbow_no_such_dir_zz/none.obj";
+    ENSURE(mesh_load(missing, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, missing) != NULL);
+    ENSURE(m.vertices == NULL && m.ntriangles == 0);
+
+    /* garbage bytes with .obj and with an unknown extension */
+    unsigned char junk[4096];
+    uint32_t s = 12345u;
+    for (size_t i = 0; i < sizeof junk; i++) {
+        s = s * 1664525u + 1013904223u;
+        junk[i] = (unsigned char)(s >> 24);
+    }
+    const char *names[2] = {"garbage.obj", "garbage.xyz"};
+    for (int g = 0; g < 2; g++) {
+        const char *gp = tmp_path(names[g]);
+        FILE *fp = fopen(gp, "wb");
+        ENSURE(fp != NULL);
+        ENSURE(fwrite(junk, 1, sizeof junk, fp) == sizeof junk);
+        ENSURE(fclose(fp) == 0);
+        ENSURE(mesh_load(gp, NULL, &m, err, sizeof err) != 0);
+        ENSURE(strstr(err, gp) != NULL);
+        ENSURE(m.vertices == NULL);
+    }
+
+    /* bad placement */
+    MeshPlacement bad = mesh_placement_default();
+    bad.scale = 0.0;
+    ENSURE(mesh_load(good_path, &bad, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, good_path) != NULL);
+    return 0;
+}
+
+/* ---- 4. units: a millimetre file with scale 0.001 ------------------------------------ */
+
+static int test_millimetre_scale(void) {
+    dInitODE2(0);
+    double v[24];
+    int tri[36];
+    char err[512];
+    make_box(BOX_A, BOX_B, BOX_C, 1000.0, v, tri);
+    const char *mm = tmp_path("box_mm.obj");
+    ENSURE(write_obj(mm, v, 8, tri, 12) == 0);
+    make_box(BOX_A, BOX_B, BOX_C, 1.0, v, tri);
+    const char *m1 = tmp_path("box_m.obj");
+    ENSURE(write_obj(m1, v, 8, tri, 12) == 0);
+    MeshPlacement pl = test_placement();
+    Mesh a, b;
+    ENSURE(mesh_load(m1, &pl, &a, err, sizeof err) == 0);
+    pl.scale = 0.001;
+    ENSURE(mesh_load(mm, &pl, &b, err, sizeof err) == 0);
+    MassProps pa, pb;
+    ENSURE(massprops_from_mesh(&a, DENSITY, &pa, err, sizeof err) == 0);
+    ENSURE(massprops_from_mesh(&b, DENSITY, &pb, err, sizeof err) == 0);
+    ENSURE_REL(pb.mass, pa.mass, 1e-9);
+    ENSURE_REL(pb.mass, DENSITY * BOX_A * BOX_B * BOX_C, ODE_MASS_REL);
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(pb.com[k], pa.com[k], 1e-9);
+    for (int k = 0; k < 6; k++) ENSURE_NEAR(pb.inertia[k], pa.inertia[k], 1e-9 * max_moment(pa.inertia));
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(b.bbox_max[k], a.bbox_max[k], 1e-12);
+    /* without the scale the same file is 1e9 times the volume */
+    Mesh c;
+    pl.scale = 1.0;
+    ENSURE(mesh_load(mm, &pl, &c, err, sizeof err) == 0);
+    ENSURE_REL(mesh_signed_volume(&c), 1e9 * BOX_A * BOX_B * BOX_C, 1e-9);
+    mesh_free(&a);
+    mesh_free(&b);
+    mesh_free(&c);
+    dCloseODE();
+    return 0;
+}
+
+/* ---- 5. massprops_add and massprops_from_mesh_mass ----------------------------------- */
+
+static int load_box_props(double a, double b, double c, const double offset_body[3], const char *name,
+                          MassProps *p, Mesh *keep) {
+    double v[24];
+    int tri[36];
+    char err[512];
+    make_box(a, b, c, 1.0, v, tri);
+    const char *path = tmp_path(name);
+    if (write_obj(path, v, 8, tri, 12)) return 1;
+    MeshPlacement pl = test_placement();
+    double R[9], o[3];
+    m3_from_xyz_body(R, DEG2RAD(pl.rotation_deg[0]), DEG2RAD(pl.rotation_deg[1]), DEG2RAD(pl.rotation_deg[2]));
+    m3_mulv(o, R, offset_body);
+    v3_add(pl.translation, pl.translation, o);
+    Mesh m;
+    if (mesh_load(path, &pl, &m, err, sizeof err)) return 1;
+    int rc = massprops_from_mesh(&m, DENSITY, p, err, sizeof err);
+    if (keep) *keep = m;
+    else mesh_free(&m);
+    return rc;
+}
+
+static int test_massprops_add_and_scale(void) {
+    dInitODE2(0);
+    const double left[3] = {-0.5 * BOX_A, 0, 0}, right[3] = {0.5 * BOX_A, 0, 0}, mid[3] = {0, 0, 0};
+    MassProps p1, p2, pl;
+    Mesh longbox;
+    ENSURE(load_box_props(BOX_A, BOX_B, BOX_C, left, "half_l.obj", &p1, NULL) == 0);
+    ENSURE(load_box_props(BOX_A, BOX_B, BOX_C, right, "half_r.obj", &p2, NULL) == 0);
+    ENSURE(load_box_props(2.0 * BOX_A, BOX_B, BOX_C, mid, "long.obj", &pl, &longbox) == 0);
+    MassProps sum = p1;
+    massprops_add(&sum, &p2);
+    ENSURE_REL(sum.mass, pl.mass, ODE_MASS_REL);
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(sum.com[k], pl.com[k], 1e-9);
+    double tol = ODE_MASS_REL * max_moment(pl.inertia);
+    for (int k = 0; k < 6; k++) ENSURE_NEAR(sum.inertia[k], pl.inertia[k], tol);
+    /* pure arithmetic (no ODE): closed-form halves add up to the closed-form long box */
+    {
+        double R[9], o[3], c0[3] = {0.1, 0.05, 0.02};
+        m3_from_xyz_body(R, DEG2RAD(10.0), DEG2RAD(20.0), DEG2RAD(30.0));
+        double mh = DENSITY * BOX_A * BOX_B * BOX_C, ml = 2.0 * mh, L = 2.0 * BOX_A;
+        double dh[3] = {mh * (BOX_B * BOX_B + BOX_C * BOX_C) / 12.0, mh * (BOX_A * BOX_A + BOX_C * BOX_C) / 12.0,
+                        mh * (BOX_A * BOX_A + BOX_B * BOX_B) / 12.0};
+        double dl[3] = {ml * (BOX_B * BOX_B + BOX_C * BOX_C) / 12.0, ml * (L * L + BOX_C * BOX_C) / 12.0,
+                        ml * (L * L + BOX_B * BOX_B) / 12.0};
+        MassProps a1, a2, al;
+        a1.mass = a2.mass = mh;
+        al.mass = ml;
+        rotate_diag(R, dh, a1.inertia);
+        rotate_diag(R, dh, a2.inertia);
+        rotate_diag(R, dl, al.inertia);
+        m3_mulv(o, R, left);
+        v3_add(a1.com, c0, o);
+        m3_mulv(o, R, right);
+        v3_add(a2.com, c0, o);
+        v3_copy(al.com, c0);
+        massprops_add(&a1, &a2);
+        ENSURE_REL(a1.mass, al.mass, 1e-12);
+        for (int k = 0; k < 3; k++) ENSURE_NEAR(a1.com[k], al.com[k], 1e-12);
+        for (int k = 0; k < 6; k++) ENSURE_NEAR(a1.inertia[k], al.inertia[k], 1e-12 * max_moment(al.inertia));
+    }
+    /* the halves alone are clearly different from the whole (the test can fail) */
+    ENSURE(fabs(p1.inertia[1] * 2.0 - pl.inertia[1]) > 1e3 * tol);
+
+    /* from_mesh_mass: exact total, inertia linear in mass */
+    char err[512];
+    MassProps q1, q2;
+    ENSURE(massprops_from_mesh_mass(&longbox, 2.0, &q1, err, sizeof err) == 0);
+    ENSURE(massprops_from_mesh_mass(&longbox, 6.0, &q2, err, sizeof err) == 0);
+    ENSURE(q1.mass == 2.0 && q2.mass == 6.0);
+    double ratio = 2.0 / pl.mass;
+    for (int k = 0; k < 6; k++) {
+        ENSURE_NEAR(q1.inertia[k], ratio * pl.inertia[k], 1e-9 * ratio * max_moment(pl.inertia));
+        ENSURE_NEAR(q2.inertia[k], 3.0 * q1.inertia[k], 1e-9 * 3.0 * max_moment(q1.inertia));
+    }
+    for (int k = 0; k < 3; k++) ENSURE_NEAR(q1.com[k], pl.com[k], 1e-9);
+    ENSURE(massprops_from_mesh_mass(&longbox, -1.0, &q1, err, sizeof err) != 0);
+    ENSURE(massprops_from_mesh(&longbox, 0.0, &q1, err, sizeof err) != 0);
+    mesh_free(&longbox);
+    dCloseODE();
+    return 0;
+}
+
+/* ---- 6. the shipped bone meshes ------------------------------------------------------ */
+
+/* generalized winding number of p w.r.t. a closed mesh (~1 inside, ~0 outside) */
+static double winding_number(const Mesh *m, const double p[3]) {
+    double sum = 0.0;
+    for (int t = 0; t < m->ntriangles; t++) {
+        double a[3], b[3], c[3], bc[3];
+        v3_sub(a, &m->vertices[3 * (size_t)m->indices[3 * t]], p);
+        v3_sub(b, &m->vertices[3 * (size_t)m->indices[3 * t + 1]], p);
+        v3_sub(c, &m->vertices[3 * (size_t)m->indices[3 * t + 2]], p);
+        double la = v3_norm(a), lb = v3_norm(b), lc = v3_norm(c);
+        v3_cross(bc, b, c);
+        double num = v3_dot(a, bc);
+        double den = la * lb * lc + v3_dot(a, b) * lc + v3_dot(b, c) * la + v3_dot(c, a) * lb;
+        sum += 2.0 * atan2(num, den);
+    }
+    return sum / (4.0 * ELBOW_PI);
+}
+
+static double nearest_vertex(const Mesh *m, const double p[3]) {
+    double best = HUGE_VAL;
+    for (int i = 0; i < m->nvertices; i++) best = fmin(best, v3_dist(&m->vertices[3 * (size_t)i], p));
+    return best;
+}
+
+enum { HUMERUS, ULNA, RADIUS, HAND, NBONE };
+static const char *BONE_FILES[NBONE] = {"meshes/humerus.obj", "meshes/ulna.obj", "meshes/radius.obj",
+                                        "meshes/hand.obj"};
+static const double BONE_LENGTH[NBONE] = {0.30, 0.26, 0.24, 0.19};
+
+static int test_shipped_meshes(void) {
+    dInitODE2(0);
+    Mesh b[NBONE];
+    char err[512];
+    for (int i = 0; i < NBONE; i++) {
+        if (mesh_load(BONE_FILES[i], NULL, &b[i], err, sizeof err)) {
+            fprintf(stderr, "%s\n", err);
+            ENSURE(0);
+        }
+        if (mesh_check_solid(&b[i], err, sizeof err)) {
+            fprintf(stderr, "%s: %s\n", BONE_FILES[i], err);
+            ENSURE(0);
+        }
+        ENSURE(b[i].ntriangles >= 2000 && b[i].ntriangles <= 10000);
+        ENSURE_NEAR(b[i].bbox_max[1] - b[i].bbox_min[1], BONE_LENGTH[i], 0.015);
+        MassProps p;
+        ENSURE(massprops_from_mesh(&b[i], 1500.0, &p, err, sizeof err) == 0);
+        ENSURE(p.mass > 0.02 && p.mass < 0.8); /* bone-sized */
+        ENSURE(p.com[1] > b[i].bbox_min[1] && p.com[1] < b[i].bbox_max[1]);
+    }
+    /* stacked top to bottom: humerus above the forearm bones, the hand below them */
+    ENSURE(b[HUMERUS].bbox_max[1] > 0.28 && b[HUMERUS].bbox_min[1] > -0.015);
+    ENSURE(b[HAND].bbox_max[1] < b[RADIUS].bbox_min[1] + 0.002);
+    ENSURE(b[HAND].bbox_max[1] < b[ULNA].bbox_min[1]);
+    ENSURE_NEAR(b[HAND].bbox_min[1], -0.44, 0.01);
+    ENSURE_NEAR(b[HAND].bbox_max[2] - b[HAND].bbox_min[2], 0.08, 0.02);
+
+    /* joint landmarks */
+    const double T[3] = {0, 0, -0.010}, C[3] = {0, 0, 0.012}, U[3] = {0, -0.228, -0.004};
+    const double H[3] = {-0.005, 0.280, -0.008}, RH[3] = {0, -0.018, 0.012}, DR[3] = {0, -0.236, 0.020};
+    const double ME[3] = {0, 0.005, -0.035}, LE[3] = {0, 0.005, 0.030};
+    ENSURE(nearest_vertex(&b[HUMERUS], T) < 0.013);
+    ENSURE(nearest_vertex(&b[HUMERUS], C) < 0.013);
+    ENSURE(nearest_vertex(&b[ULNA], U) < 0.012);
+    ENSURE(nearest_vertex(&b[RADIUS], C) < 0.015);
+    ENSURE(nearest_vertex(&b[HUMERUS], ME) < 0.004);
+    ENSURE(nearest_vertex(&b[HUMERUS], LE) < 0.004);
+    ENSURE_NEAR(winding_number(&b[HUMERUS], T), 1.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[HUMERUS], C), 1.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[HUMERUS], H), 1.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[ULNA], U), 1.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[RADIUS], RH), 1.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[RADIUS], DR), 1.0, 1e-6);
+    /* the joint centres are in the right bone only */
+    ENSURE_NEAR(winding_number(&b[ULNA], T), 0.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[RADIUS], C), 0.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[RADIUS], U), 0.0, 1e-6);
+    ENSURE_NEAR(winding_number(&b[ULNA], RH), 0.0, 1e-6);
+
+    /* no bone's vertex lies inside another bone (no interpenetration in the reference pose) */
+    for (int i = 0; i < NBONE; i++)
+        for (int j = 0; j < NBONE; j++) {
+            if (i == j) continue;
+            int inside = 0;
+            for (int v = 0; v < b[i].nvertices; v++) {
+                const double *q = &b[i].vertices[3 * (size_t)v];
+                int near = 1;
+                for (int k = 0; k < 3; k++)
+                    near &= q[k] > b[j].bbox_min[k] - 1e-9 && q[k] < b[j].bbox_max[k] + 1e-9;
+                if (near && winding_number(&b[j], q) > 0.5) inside++;
+            }
+            if (inside) fprintf(stderr, "%d vertices of %s inside %s\n", inside, BONE_FILES[i], BONE_FILES[j]);
+            ENSURE(inside == 0);
+        }
+    for (int i = 0; i < NBONE; i++) mesh_free(&b[i]);
+    dCloseODE();
+    return 0;
+}
+
+TEST_MAIN(test_box_closed_form, test_prism_cylinder, test_rejects_bad_meshes, test_millimetre_scale,
+          test_massprops_add_and_scale, test_shipped_meshes)
