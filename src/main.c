@@ -12,6 +12,7 @@ static void usage(FILE *f) {
     fprintf(f,
             "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
+            "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
             "       elbowsim --version | --help\n"
             "\n"
             "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
@@ -38,14 +39,15 @@ int main(int argc, char **argv) {
         printf("elbowsim %s\n", ELBOW_VERSION);
         return 0;
     }
-    if (strcmp(cmd, "run") && strcmp(cmd, "check")) {
+    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);
         return ELBOW_EXIT_USAGE;
     }
     const char *scene = NULL;
     const char *overrides[MAX_OVERRIDES];
-    int noverrides = 0, force = 0, quiet = 0;
+    int noverrides = 0, force = 0, quiet = 0, coordinate = 0;
+    double step_deg = 10;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
@@ -59,6 +61,21 @@ int main(int argc, char **argv) {
                 return ELBOW_EXIT_USAGE;
             }
             overrides[noverrides++] = v;
+        } else if (!strcmp(a, "--coordinate") && i + 1 < argc) {
+            const char *c = argv[++i];
+            if (!strcmp(c, "flexion")) coordinate = 0;
+            else if (!strcmp(c, "pronation")) coordinate = 1;
+            else {
+                fprintf(stderr, "elbowsim: --coordinate takes flexion or pronation, not '%s'\n", c);
+                return ELBOW_EXIT_USAGE;
+            }
+        } else if (!strcmp(a, "--step") && i + 1 < argc) {
+            char *end;
+            step_deg = strtod(argv[++i], &end);
+            if (*end || !(step_deg > 0.01 && step_deg <= 90)) {
+                fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
+                return ELBOW_EXIT_USAGE;
+            }
         } else if (!strcmp(a, "--force")) {
             force = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
@@ -80,6 +97,16 @@ int main(int argc, char **argv) {
         return ELBOW_EXIT_USAGE;
     }
     ElbowError err = {0, ""};
+    if (!strcmp(cmd, "moment-arms")) {
+        ElbowModel *m = calloc(1, sizeof *m);
+        if (!m) return ELBOW_EXIT_INTERNAL;
+        int rc = run_load_model(scene, overrides, noverrides, m, &err);
+        if (!rc) rc = run_moment_arm_table(m, coordinate, step_deg, stdout, &err);
+        if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+        model_free(m);
+        free(m);
+        return rc;
+    }
     if (!strcmp(cmd, "check")) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;

@@ -33,6 +33,32 @@ void model_init(ElbowModel *m) {
     x->cfm = 1e-10;
     snprintf(m->output.root, sizeof m->output.root, "out");
     m->output.record_every = 1;
+    RenderDef *r = &m->render;
+    r->width = 640;
+    r->height = 480;
+    r->fps = 30;
+    r->view = VIEW_SIDE;
+    r->fov_deg = 35;
+    r->distance = 0.9;
+    v3_set(r->eye, 0.0, -0.05, 0.9);
+    v3_set(r->target, 0.0, -0.05, 0.0);
+    v3_set(r->up, 0, 1, 0);
+    v3_set(r->background, 1, 1, 1);
+    r->draw_muscles = r->draw_loads = r->draw_overlay = 1;
+}
+
+MuscleDef model_default_muscle(void) {
+    MuscleDef d;
+    memset(&d, 0, sizeof d);
+    d.law = MUSCLE_LINEAR_HILL;
+    d.linear_hill = linear_hill_default_params();
+    d.hill_flv = hill_flv_default_params();
+    d.neuron = -1;
+    d.excitation = 0.0;
+    d.neuron_zero_mV = -100.0; /* the arm tutorial motor neuron at rest */
+    d.neuron_full_mV = -40.0;  /* the stimulus-tension curve's midpoint voltage */
+    v3_set(d.color, 0.7, 0.2, 0.2);
+    return d;
 }
 
 int model_find_body(const ElbowModel *m, const char *name) {
@@ -47,6 +73,20 @@ void model_free(ElbowModel *m) {
         free(m->loads[i].table);
         m->loads[i].table = NULL;
     }
+    for (int i = 0; i < m->nstimuli; i++) free(m->stimuli[i].table);
+    free(m->muscles);
+    free(m->neurons);
+    free(m->stimuli);
+    m->muscles = NULL;
+    m->neurons = NULL;
+    m->stimuli = NULL;
+    m->nmuscles = m->nneurons = m->nstimuli = 0;
+}
+
+int model_find_muscle(const ElbowModel *m, const char *name) {
+    for (int i = 0; i < m->nmuscles; i++)
+        if (strcmp(m->muscles[i].name, name) == 0) return i;
+    return -1;
 }
 
 static void model_warn(ElbowModel *m, const char *fmt, const char *a, double v)

@@ -103,6 +103,83 @@ typedef struct {
     double erp, cfm;           /* ODE constraint error reduction and mixing */
 } ExperimentDef;
 
+/* ----------------------------------------------------------------- muscles --- */
+
+typedef enum { MUSCLE_LINEAR_HILL = 0, MUSCLE_HILL_FLV } MuscleLaw;
+typedef enum { COORD_FLEXION = 0, COORD_PRONATION = 1 } Coordinate;
+
+/* one point of a muscle path, fixed on a body */
+typedef struct {
+    int body;                  /* body index */
+    double point[3];           /* [m] reference frame */
+    int conditional;           /* 1 = part of the path only while the coordinate is in range */
+    Coordinate coordinate;     /* the coordinate a conditional point depends on */
+    double range_min, range_max; /* [rad] */
+} PathPointDef;
+
+/* a wrapping cylinder fixed on a body; the path segment between points `after_point` and
+ * after_point+1 wraps around it when the straight line would cut through it */
+typedef struct {
+    int body;                  /* body index */
+    double center[3];          /* [m] a point on the axis, reference frame */
+    double axis[3];            /* unit axis, reference frame */
+    double radius;             /* [m] */
+    int after_point;           /* index of the path point before the wrapped segment */
+    int side;                  /* +1 / -1: wrap so that (p - axis) x tangent . axis has this sign */
+} WrapCylinderDef;
+
+typedef struct {
+    char name[ELBOW_NAME_MAX];
+    MuscleLaw law;
+    LinearHillParams linear_hill;  /* law linear-hill */
+    HillFlvParams hill_flv;        /* law hill-flv */
+    int npoints;
+    PathPointDef points[ELBOW_MAX_PATH_POINTS]; /* origin, via points, insertion */
+    int nwraps;
+    WrapCylinderDef wraps[2];
+    int neuron;                    /* driving neuron index, -1 = none */
+    double excitation;             /* hill-flv without neuron: constant excitation 0..1 */
+    double neuron_zero_mV;         /* hill-flv from a neuron: membrane potential of excitation 0 [mV] */
+    double neuron_full_mV;         /* ... and of excitation 1 [mV]; linear in between, clamped */
+    double color[3];               /* render colour when relaxed (activation colours override) */
+} MuscleDef;
+
+typedef struct {
+    char name[ELBOW_NAME_MAX];
+    NeuronParams params;           /* AnimatLab non-spiking integrate-and-fire */
+} NeuronDef;
+
+/* current injected into a neuron: amplitude [nA] in [start, end), with an optional ramp
+ * or a table of (t [s], I [nA]) */
+typedef struct {
+    char name[ELBOW_NAME_MAX];
+    int neuron;                    /* neuron index */
+    double start, end;             /* [s] */
+    double amplitude;              /* [nA] */
+    LoadProfile profile;           /* constant, step (same as constant), ramp, table */
+    double ramp_time;              /* [s] */
+    int ntable;
+    double *table;                 /* [ntable*2] t, I; owned */
+} StimulusDef;
+
+/* ------------------------------------------------------------------ render --- */
+
+typedef enum { VIEW_FRONT = 0, VIEW_SIDE, VIEW_TOP, VIEW_FOLLOW, VIEW_CUSTOM } CameraView;
+
+typedef struct {
+    int enabled;               /* write PNG frames (also --frames) */
+    int width, height;         /* [px] */
+    double fps;                /* frames per simulated second */
+    CameraView view;           /* named view, or custom eye/target/up */
+    double eye[3], target[3], up[3]; /* [m] world, VIEW_CUSTOM */
+    double fov_deg;            /* vertical field of view [deg] */
+    double distance;           /* [m] camera distance for named views */
+    double background[3];      /* 0..1 */
+    int draw_muscles, draw_loads, draw_axes, draw_grid, draw_overlay;
+    int muscle_width_by_force; /* tube radius grows with tension */
+    int video;                 /* assemble frames.mp4 with ffmpeg (also --video) */
+} RenderDef;
+
 typedef struct {
     char root[ELBOW_PATH_MAX]; /* output root folder ("out") */
     char name[ELBOW_NAME_MAX]; /* run folder name under root (default: scene file stem) */
@@ -118,6 +195,13 @@ typedef struct ElbowModel {
     LoadDef loads[ELBOW_MAX_LOADS];
     ExperimentDef experiment;
     OutputDef output;
+    RenderDef render;
+    int nmuscles;
+    MuscleDef *muscles;                /* [nmuscles], owned */
+    int nneurons;
+    NeuronDef *neurons;                /* [nneurons], owned */
+    int nstimuli;
+    StimulusDef *stimuli;              /* [nstimuli], owned */
     /* derived by model_finalize() (not in the scene file) */
     Mesh meshes[ELBOW_MAX_BODIES];     /* loaded meshes, reference frame */
     MassProps mass[ELBOW_MAX_BODIES];  /* per body incl. welded children (0 for welded ones) */
@@ -134,6 +218,9 @@ void model_init(ElbowModel *m);
 int model_finalize(ElbowModel *m, ElbowError *err);
 void model_free(ElbowModel *m);
 int model_find_body(const ElbowModel *m, const char *name);
+/* default muscle definition: linear-hill with the paper's constants, no neuron */
+MuscleDef model_default_muscle(void);
+int model_find_muscle(const ElbowModel *m, const char *name);
 /* the body a welded body moves with (itself if not welded) */
 int model_body_root(const ElbowModel *m, int body);
 

@@ -49,6 +49,12 @@ static void csv_header(FILE *f, const ElbowModel *m) {
     for (int i = 0; i < m->nloads; i++)
         fprintf(f, ",load_%s_fx_N,load_%s_fy_N,load_%s_fz_N", m->loads[i].name, m->loads[i].name,
                 m->loads[i].name);
+    for (int i = 0; i < m->nmuscles; i++) {
+        const char *n = m->muscles[i].name;
+        fprintf(f, ",%s_tension_N,%s_length_m,%s_speed_m_s,%s_activation,%s_voltage_mV,"
+                   "%s_moment_arm_flexion_m,%s_moment_arm_pronation_m",
+                n, n, n, n, n, n, n);
+    }
     fputs(",kinetic_energy_J,potential_energy_J,work_in_J,energy_balance_J\n", f);
 }
 
@@ -61,6 +67,11 @@ void output_row(RunOutput *o, const SimState *s) {
             s->residual_eq6);
     for (int i = 0; i < m->nloads; i++)
         fprintf(f, ",%.9g,%.9g,%.9g", s->load_force[i][0], s->load_force[i][1], s->load_force[i][2]);
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleState *ms = &s->muscle[i];
+        fprintf(f, ",%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g", ms->tension, ms->length, ms->speed, ms->activation,
+                1000.0 * ms->voltage, ms->moment_arm[0], ms->moment_arm[1]);
+    }
     fprintf(f, ",%.9g,%.9g,%.9g,%.9g\n", s->kinetic_energy, s->potential_energy, s->work_in,
             s->kinetic_energy + s->potential_energy - s->work_in);
     o->rows++;

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "output.h"
+#include "path.h"
 #include "scene.h"
 #include "vec3.h"
 
@@ -49,6 +50,33 @@ static void progress(const SimState *s, double duration, double t0) {
     fprintf(stderr, "\r  t = %7.2f / %.2f s  (%3.0f%%, %.1f s wall)", s->time, duration,
             100.0 * s->time / duration, wall);
     fflush(stderr);
+}
+
+int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err) {
+    SimState *s = sim_create(m, err);
+    if (!s) return err->code ? err->code : ELBOW_EXIT_INTERNAL;
+    const ElbowDef *d = &m->elbow;
+    double lo = coordinate == COORD_FLEXION ? d->flexion_min : d->pronation_min;
+    double hi = coordinate == COORD_FLEXION ? d->flexion_max : d->pronation_max;
+    double other = coordinate == COORD_FLEXION ? m->experiment.initial_pronation : m->experiment.initial_flexion;
+    fprintf(f, "# moment arms [m] (-dL/dq, positive = %s) over %s; %s held at %.1f deg\n",
+            coordinate == COORD_FLEXION ? "flexor" : "pronator", coordinate == COORD_FLEXION ? "flexion" : "pronation",
+            coordinate == COORD_FLEXION ? "pronation" : "flexion", RAD2DEG(other));
+    fprintf(f, "%s_deg", coordinate == COORD_FLEXION ? "flexion" : "pronation");
+    for (int i = 0; i < m->nmuscles; i++) fprintf(f, ",%s", m->muscles[i].name);
+    fputc('\n', f);
+    for (double q = lo; q <= hi + 1e-9; q += DEG2RAD(step_deg)) {
+        if (coordinate == COORD_FLEXION) sim_set_coordinates(s, q, other, 0, 0);
+        else sim_set_coordinates(s, other, q, 0, 0);
+        fprintf(f, "%.1f", RAD2DEG(q));
+        for (int i = 0; i < m->nmuscles; i++) {
+            path_update(s, i);
+            fprintf(f, ",%.4f", s->muscle[i].moment_arm[coordinate]);
+        }
+        fputc('\n', f);
+    }
+    sim_destroy(s);
+    return 0;
 }
 
 int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {

@@ -38,5 +38,8 @@ void run_install_signal_handlers(void);
 int run_interrupted(void);
 
 double run_now_seconds(void);
+/* prints the moment arm [m] of every muscle over the range of one coordinate (the other
+ * held at its initial value) as CSV */
+int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err);
 
 #endif

@@ -29,8 +29,8 @@ typedef struct {
 
 /* key path of a child for messages */
 static void child_path(const Walk *w, const char *key, char *out, size_t n) {
-    if (w->path[0]) snprintf(out, n, "%.400s.%.150s", w->path, key);
-    else snprintf(out, n, "%.150s", key);
+    if (w->path[0]) snprintf(out, n, "%.300s.%.100s", w->path, key);
+    else snprintf(out, n, "%.100s", key);
 }
 
 static int fail_at(Walk *w, const SNode *n, const char *key, const char *fmt, const char *detail) {
@@ -444,6 +444,8 @@ static int read_elbow(Walk *w, ElbowModel *m, SNode *model) {
     return 0;
 }
 
+static int read_stimuli(Walk *w, ElbowModel *m, SNode *exp);
+
 static int read_loads(Walk *w, ElbowModel *m, SNode *exp) {
     static const char *const keys[] = {"body", "point", "force", "weight_kg", "profile", "start",
                                        "end", "ramp_time", "table"};
@@ -522,7 +524,7 @@ static int read_loads(Walk *w, ElbowModel *m, SNode *exp) {
 }
 
 static int read_experiment(Walk *w, ElbowModel *m, SNode *root) {
-    static const char *const keys[] = {"duration", "timestep", "gravity", "initial", "lock", "loads", "solver"};
+    static const char *const keys[] = {"duration", "timestep", "gravity", "initial", "lock", "loads", "stimuli", "solver"};
     static const char *const ikeys[] = {"flexion_deg", "pronation_deg", "flexion_velocity_deg_s", "pronation_velocity_deg_s"};
     static const char *const lkeys[] = {"flexion_deg", "pronation_deg"};
     static const char *const skeys[] = {"erp", "cfm"};
@@ -586,6 +588,7 @@ static int read_experiment(Walk *w, ElbowModel *m, SNode *root) {
         pop(w, s2);
     }
     if (read_loads(w, m, e)) return w->err->code;
+    if (read_stimuli(w, m, e)) return w->err->code;
     pop(w, saved);
     return 0;
 }
@@ -604,6 +607,425 @@ static int read_output(Walk *w, ElbowModel *m, SNode *root) {
     if (nn && !valid_name(m->output.name))
         return fail_at(w, nn, "name", "expected a folder name of letters, digits, '_', '-', '.' (no '/'), got \"%s\"", nn->text);
     if (get_int(w, o, "record_every", 1, 1000000000, &m->output.record_every)) return w->err->code;
+    pop(w, saved);
+    return 0;
+}
+
+static int get_bool(Walk *w, const SNode *map, const char *key, int *out) {
+    SNode *n = take(map, key);
+    if (!n) return 0;
+    if (n->kind == SN_SCALAR && !n->quoted) {
+        if (!strcmp(n->text, "true") || !strcmp(n->text, "yes") || !strcmp(n->text, "on")) { *out = 1; return 0; }
+        if (!strcmp(n->text, "false") || !strcmp(n->text, "no") || !strcmp(n->text, "off")) { *out = 0; return 0; }
+    }
+    return fail_at(w, n, key, "expected true or false, got %s", n->kind == SN_SCALAR ? n->text : kind_name(n));
+}
+
+/* a reference by name into a list of names (neurons, muscles) */
+static int get_name_ref(Walk *w, const SNode *map, const char *key, const char *const *names, int n,
+                        const char *what, int required, int *out) {
+    SNode *s = take(map, key);
+    if (!s) {
+        if (!required) return 0;
+        return fail_at(w, map, key, "missing required key (a %s name)", what);
+    }
+    if (s->kind != SN_SCALAR) return fail_at(w, s, key, "expected a name, got %s", kind_name(s));
+    for (int i = 0; i < n; i++)
+        if (!strcmp(names[i], s->text)) {
+            *out = i;
+            return 0;
+        }
+    const char *sug = stree_suggest(s->text, names, n);
+    char d[600];
+    if (sug) snprintf(d, sizeof d, "unknown %s '%.60s' (did you mean '%s'?)", what, s->text, sug);
+    else snprintf(d, sizeof d, "unknown %s '%.60s'%s", what, s->text, n ? "" : " (none declared)");
+    return fail_at(w, s, key, "%s", d);
+}
+
+static int read_neurons(Walk *w, ElbowModel *m, SNode *model) {
+    static const char *const keys[] = {"rest_potential_mV", "time_constant_ms", "relative_size"};
+    SNode *ns;
+    if (get_map(w, model, "neurons", &ns)) return w->err->code;
+    if (!ns) return 0;
+    int n = stree_count(ns);
+    m->neurons = calloc((size_t)n, sizeof *m->neurons);
+    if (!m->neurons) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+    char saved[512];
+    push(w, "neurons", saved, sizeof saved);
+    for (SNode *c = ns->child; c; c = c->next) {
+        if (!valid_name(c->key))
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s.%s: neuron names use letters, digits, '_', '-', '.'",
+                              c->file, c->key_line, c->key_col, w->path, c->key);
+        NeuronDef *d = &m->neurons[m->nneurons++];
+        snprintf(d->name, sizeof d->name, "%s", c->key);
+        d->params = neuron_default_params();
+        char s2[512];
+        push(w, c->key, s2, sizeof s2);
+        if (c->kind != SN_MAP) return fail_at(w, c, "", "expected a mapping of neuron keys, got %s", kind_name(c));
+        if (CHECK_KEYS(w, c, keys)) return w->err->code;
+        if (get_number(w, c, "rest_potential_mV", (Range){-200, 100, 0, 0, "mV"}, &d->params.rest_potential_mV)) return w->err->code;
+        if (get_number(w, c, "time_constant_ms", (Range){0, 1e5, 1, 0, "ms"}, &d->params.time_constant_ms)) return w->err->code;
+        if (get_number(w, c, "relative_size", (Range){0, 1e3, 1, 0, ""}, &d->params.relative_size)) return w->err->code;
+        pop(w, s2);
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_linear_hill(Walk *w, const SNode *parent, LinearHillParams *p) {
+    static const char *const keys[] = {"kse", "kpe", "damping", "max_tension", "rest_length", "l_width",
+                                       "stimulus_tension"};
+    static const char *const stkeys[] = {"x_offset_mV", "amplitude", "steepness_per_V", "y_offset",
+                                         "use_limits", "lower_limit_mV", "lower_output", "upper_limit_mV",
+                                         "upper_output"};
+    SNode *n;
+    if (get_map(w, parent, "linear_hill", &n)) return w->err->code;
+    if (!n) return 0;
+    char saved[512];
+    push(w, "linear_hill", saved, sizeof saved);
+    if (CHECK_KEYS(w, n, keys)) return w->err->code;
+    if (get_number(w, n, "kse", (Range){0, 1e7, 1, 0, "N/m"}, &p->kse)) return w->err->code;
+    if (get_number(w, n, "kpe", (Range){0, 1e7, 0, 0, "N/m"}, &p->kpe)) return w->err->code;
+    if (get_number(w, n, "damping", (Range){0, 1e6, 1, 0, "N s/m"}, &p->damping_b)) return w->err->code;
+    if (get_number(w, n, "max_tension", (Range){0, 1e5, 1, 0, "N"}, &p->max_tension)) return w->err->code;
+    if (get_number(w, n, "rest_length", (Range){0, 2, 0, 0, "m (0 = initial path length)"}, &p->rest_length)) return w->err->code;
+    if (get_number(w, n, "l_width", (Range){0, 2, 0, 0, "m (0 = 0.3 x rest length)"}, &p->l_width)) return w->err->code;
+    SNode *st;
+    if (get_map(w, n, "stimulus_tension", &st)) return w->err->code;
+    if (st) {
+        char s2[512];
+        push(w, "stimulus_tension", s2, sizeof s2);
+        if (CHECK_KEYS(w, st, stkeys)) return w->err->code;
+        double v;
+        v = p->st_x_offset * 1000;
+        if (get_number(w, st, "x_offset_mV", (Range){-1000, 1000, 0, 0, "mV"}, &v)) return w->err->code;
+        p->st_x_offset = v / 1000;
+        if (get_number(w, st, "amplitude", (Range){0, 1e5, 0, 0, "N"}, &p->st_amplitude)) return w->err->code;
+        if (get_number(w, st, "steepness_per_V", (Range){0, 1e5, 0, 0, "1/V"}, &p->st_steepness)) return w->err->code;
+        if (get_number(w, st, "y_offset", (Range){-1e5, 1e5, 0, 0, "N"}, &p->st_y_offset)) return w->err->code;
+        if (get_bool(w, st, "use_limits", &p->st_use_limits)) return w->err->code;
+        v = p->st_lower_limit * 1000;
+        if (get_number(w, st, "lower_limit_mV", (Range){-1000, 1000, 0, 0, "mV"}, &v)) return w->err->code;
+        p->st_lower_limit = v / 1000;
+        if (get_number(w, st, "lower_output", (Range){-1e5, 1e5, 0, 0, "N"}, &p->st_lower_output)) return w->err->code;
+        v = p->st_upper_limit * 1000;
+        if (get_number(w, st, "upper_limit_mV", (Range){-1000, 1000, 0, 0, "mV"}, &v)) return w->err->code;
+        p->st_upper_limit = v / 1000;
+        if (get_number(w, st, "upper_output", (Range){-1e5, 1e5, 0, 0, "N"}, &p->st_upper_output)) return w->err->code;
+        if (p->st_use_limits && !(p->st_lower_limit < p->st_upper_limit))
+            return fail_at(w, st, "lower_limit_mV", "the lower limit must be below the upper limit%s", "");
+        pop(w, s2);
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_hill_flv(Walk *w, const SNode *parent, HillFlvParams *p) {
+    static const char *const keys[] = {"max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
+                                       "pennation_deg", "max_contraction_velocity", "activation_time_constant",
+                                       "deactivation_time_constant", "min_activation"};
+    SNode *n;
+    if (get_map(w, parent, "hill_flv", &n)) return w->err->code;
+    if (!n) return 0;
+    char saved[512];
+    push(w, "hill_flv", saved, sizeof saved);
+    if (CHECK_KEYS(w, n, keys)) return w->err->code;
+    if (get_number(w, n, "max_isometric_force", (Range){0, 1e5, 1, 0, "N"}, &p->max_isometric_force)) return w->err->code;
+    if (get_number(w, n, "optimal_fiber_length", (Range){0, 2, 1, 0, "m"}, &p->optimal_fiber_length)) return w->err->code;
+    if (get_number(w, n, "tendon_slack_length", (Range){0, 2, 0, 0, "m"}, &p->tendon_slack_length)) return w->err->code;
+    double deg = RAD2DEG(p->pennation_angle);
+    if (get_number(w, n, "pennation_deg", (Range){0, 60, 0, 0, "deg"}, &deg)) return w->err->code;
+    p->pennation_angle = DEG2RAD(deg);
+    if (get_number(w, n, "max_contraction_velocity", (Range){0, 100, 1, 0, "optimal lengths/s"}, &p->max_contraction_velocity)) return w->err->code;
+    if (get_number(w, n, "activation_time_constant", (Range){0, 10, 1, 0, "s"}, &p->tau_act)) return w->err->code;
+    if (get_number(w, n, "deactivation_time_constant", (Range){0, 10, 1, 0, "s"}, &p->tau_deact)) return w->err->code;
+    if (get_number(w, n, "min_activation", (Range){0, 1, 0, 1, ""}, &p->min_activation)) return w->err->code;
+    pop(w, saved);
+    return 0;
+}
+
+/* the shared part of a muscle definition (used by muscle_defaults and each muscle) */
+static int read_muscle_params(Walk *w, const SNode *n, MuscleDef *d) {
+    static const char *const laws[] = {"linear-hill", "hill-flv"};
+    int law = (int)d->law;
+    if (get_enum(w, n, "law", laws, 2, &law)) return w->err->code;
+    d->law = (MuscleLaw)law;
+    if (read_linear_hill(w, n, &d->linear_hill)) return w->err->code;
+    if (read_hill_flv(w, n, &d->hill_flv)) return w->err->code;
+    if (get_vec(w, n, "color", 3, (Range){0, 1, 0, 0, ""}, d->color, NULL)) return w->err->code;
+    return 0;
+}
+
+static int read_path(Walk *w, const ElbowModel *m, const SNode *mn, MuscleDef *d) {
+    static const char *const pkeys[] = {"body", "point", "conditional"};
+    static const char *const ckeys[] = {"coordinate", "range_deg"};
+    static const char *const coords[] = {"flexion", "pronation"};
+    SNode *path = take(mn, "path");
+    if (!path) return fail_at(w, mn, "path", "missing required key: a list of at least two points {body, point: [x, y, z]}%s", "");
+    if (path->kind != SN_SEQ || stree_count(path) < 2)
+        return fail_at(w, path, "path", "expected a list of at least two path points (origin ... insertion), got %s",
+                       path->kind == SN_SEQ ? "fewer" : kind_name(path));
+    if (stree_count(path) > ELBOW_MAX_PATH_POINTS) return fail_at(w, path, "path", "at most %s path points", "16");
+    int k = 0;
+    for (SNode *pn = path->child; pn; pn = pn->next, k++) {
+        char key[32], s2[512];
+        snprintf(key, sizeof key, "path[%d]", k);
+        if (pn->kind != SN_MAP) return fail_at(w, pn, key, "expected a mapping {body, point}, got %s", kind_name(pn));
+        push(w, key, s2, sizeof s2);
+        PathPointDef *pp = &d->points[d->npoints++];
+        if (CHECK_KEYS(w, pn, pkeys)) return w->err->code;
+        if (get_body_ref(w, m, pn, "body", 1, &pp->body)) return w->err->code;
+        int present;
+        if (get_vec(w, pn, "point", 3, (Range){-10, 10, 0, 0, "m"}, pp->point, &present)) return w->err->code;
+        if (!present) return fail_at(w, pn, "point", "missing required key: [x, y, z] in m, reference frame%s", "");
+        SNode *cn;
+        if (get_map(w, pn, "conditional", &cn)) return w->err->code;
+        if (cn) {
+            char s3[512];
+            push(w, "conditional", s3, sizeof s3);
+            if (CHECK_KEYS(w, cn, ckeys)) return w->err->code;
+            int coord = 0;
+            if (!stree_get(cn, "coordinate")) return fail_at(w, cn, "coordinate", "missing required key: flexion or pronation%s", "");
+            if (get_enum(w, cn, "coordinate", coords, 2, &coord)) return w->err->code;
+            pp->coordinate = (Coordinate)coord;
+            double rg[2];
+            SNode *rn = stree_get(cn, "range_deg");
+            if (!rn) return fail_at(w, cn, "range_deg", "missing required key: [min, max] in deg%s", "");
+            if (get_vec(w, cn, "range_deg", 2, (Range){-180, 180, 0, 0, "deg"}, rg, NULL)) return w->err->code;
+            if (!(rg[0] < rg[1])) return fail_at(w, rn, "range_deg", "the lower limit must be below the upper limit%s", "");
+            pp->conditional = 1;
+            pp->range_min = DEG2RAD(rg[0]);
+            pp->range_max = DEG2RAD(rg[1]);
+            pop(w, s3);
+        }
+        if (k > 0 && v3_dist(pp->point, d->points[k - 1].point) < 1e-4)
+            return fail_at(w, pn, "point", "this path point coincides with the previous one (less than 0.1 mm apart); a muscle needs distinct points%s", "");
+        pop(w, s2);
+    }
+    if (d->points[0].conditional || d->points[d->npoints - 1].conditional)
+        return fail_at(w, path, "path", "the origin and the insertion cannot be conditional points%s", "");
+    return 0;
+}
+
+static int read_wraps(Walk *w, const ElbowModel *m, const SNode *mn, MuscleDef *d) {
+    static const char *const keys[] = {"body", "center", "axis", "radius", "after_point", "side"};
+    SNode *wl = take(mn, "wrap");
+    if (!wl) return 0;
+    if (wl->kind != SN_SEQ) return fail_at(w, wl, "wrap", "expected a list of wrap cylinders, got %s", kind_name(wl));
+    if (stree_count(wl) > 2) return fail_at(w, wl, "wrap", "at most %s wrap cylinders per muscle", "2");
+    int k = 0;
+    for (SNode *c = wl->child; c; c = c->next, k++) {
+        char key[32], s2[512];
+        snprintf(key, sizeof key, "wrap[%d]", k);
+        if (c->kind != SN_MAP) return fail_at(w, c, key, "expected a mapping, got %s", kind_name(c));
+        push(w, key, s2, sizeof s2);
+        WrapCylinderDef *wd = &d->wraps[d->nwraps++];
+        if (CHECK_KEYS(w, c, keys)) return w->err->code;
+        if (get_body_ref(w, m, c, "body", 1, &wd->body)) return w->err->code;
+        int present;
+        if (get_vec(w, c, "center", 3, (Range){-10, 10, 0, 0, "m"}, wd->center, &present)) return w->err->code;
+        if (!present) return fail_at(w, c, "center", "missing required key: a point on the axis [x, y, z] in m%s", "");
+        if (get_vec(w, c, "axis", 3, (Range){-1e3, 1e3, 0, 0, ""}, wd->axis, &present)) return w->err->code;
+        if (!present) return fail_at(w, c, "axis", "missing required key: the axis direction [x, y, z]%s", "");
+        if (v3_normalize(wd->axis) < 1e-9) return fail_at(w, stree_get(c, "axis"), "axis", "the axis must not be zero%s", "");
+        wd->radius = 0;
+        if (get_number(w, c, "radius", (Range){0, 0.5, 1, 0, "m"}, &wd->radius)) return w->err->code;
+        if (wd->radius <= 0) return fail_at(w, c, "radius", "missing required key: radius > 0 in m%s", "");
+        wd->after_point = -1;
+        if (get_int(w, c, "after_point", 0, d->npoints - 2, &wd->after_point)) return w->err->code;
+        if (wd->after_point < 0)
+            return fail_at(w, c, "after_point", "missing required key: index of the path point before the wrapped segment (0 = origin)%s", "");
+        wd->side = 1;
+        if (get_int(w, c, "side", -1, 1, &wd->side)) return w->err->code;
+        if (wd->side == 0) return fail_at(w, stree_get(c, "side"), "side", "expected +1 or -1 (the direction the path turns about the axis)%s", "");
+        pop(w, s2);
+    }
+    return 0;
+}
+
+static int read_muscles(Walk *w, ElbowModel *m, SNode *model) {
+    static const char *const keys[] = {"law", "neuron", "excitation", "excitation_from_neuron_mV", "path",
+                                       "wrap", "linear_hill", "hill_flv", "color"};
+    static const char *const dkeys[] = {"law", "linear_hill", "hill_flv", "color"};
+    MuscleDef base = model_default_muscle();
+    SNode *dn;
+    if (get_map(w, model, "muscle_defaults", &dn)) return w->err->code;
+    if (dn) {
+        char s2[512];
+        push(w, "muscle_defaults", s2, sizeof s2);
+        if (CHECK_KEYS(w, dn, dkeys)) return w->err->code;
+        if (read_muscle_params(w, dn, &base)) return w->err->code;
+        pop(w, s2);
+    }
+    SNode *ms;
+    if (get_map(w, model, "muscles", &ms)) return w->err->code;
+    if (!ms) return 0;
+    int n = stree_count(ms);
+    m->muscles = calloc((size_t)n, sizeof *m->muscles);
+    if (!m->muscles) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+    const char *nnames[1024];
+    int nn = m->nneurons < 1024 ? m->nneurons : 1024;
+    for (int i = 0; i < nn; i++) nnames[i] = m->neurons[i].name;
+    char saved[512];
+    push(w, "muscles", saved, sizeof saved);
+    for (SNode *c = ms->child; c; c = c->next) {
+        if (!valid_name(c->key))
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s.%s: muscle names use letters, digits, '_', '-', '.'",
+                              c->file, c->key_line, c->key_col, w->path, c->key);
+        MuscleDef *d = &m->muscles[m->nmuscles++];
+        *d = base;
+        snprintf(d->name, sizeof d->name, "%s", c->key);
+        char s2[512];
+        push(w, c->key, s2, sizeof s2);
+        if (c->kind != SN_MAP) return fail_at(w, c, "", "expected a mapping of muscle keys, got %s", kind_name(c));
+        if (CHECK_KEYS(w, c, keys)) return w->err->code;
+        if (read_muscle_params(w, c, d)) return w->err->code;
+        if (get_name_ref(w, c, "neuron", nnames, nn, "neuron", 0, &d->neuron)) return w->err->code;
+        SNode *ex = stree_get(c, "excitation");
+        if (get_number(w, c, "excitation", (Range){0, 1, 0, 0, ""}, &d->excitation)) return w->err->code;
+        double map[2] = {d->neuron_zero_mV, d->neuron_full_mV};
+        if (get_vec(w, c, "excitation_from_neuron_mV", 2, (Range){-1000, 1000, 0, 0, "mV"}, map, NULL)) return w->err->code;
+        if (!(map[0] != map[1])) return fail_at(w, stree_get(c, "excitation_from_neuron_mV"), "excitation_from_neuron_mV", "the two voltages must differ%s", "");
+        d->neuron_zero_mV = map[0];
+        d->neuron_full_mV = map[1];
+        if (ex && d->neuron >= 0) return fail_at(w, ex, "excitation", "give a neuron or a constant excitation, not both%s", "");
+        if (ex && d->law != MUSCLE_HILL_FLV) return fail_at(w, ex, "excitation", "a constant excitation drives hill-flv muscles; linear-hill muscles take a neuron%s", "");
+        if (read_path(w, m, c, d)) return w->err->code;
+        if (read_wraps(w, m, c, d)) return w->err->code;
+        pop(w, s2);
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_stimuli(Walk *w, ElbowModel *m, SNode *exp) {
+    static const char *const keys[] = {"neuron", "amplitude_nA", "start", "end", "profile", "ramp_time", "table"};
+    static const char *const profiles[] = {"constant", "step", "ramp", "table"};
+    SNode *ss;
+    if (get_map(w, exp, "stimuli", &ss)) return w->err->code;
+    if (!ss) return 0;
+    int n = stree_count(ss);
+    m->stimuli = calloc((size_t)n, sizeof *m->stimuli);
+    if (!m->stimuli) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+    const char *nnames[1024];
+    int nn = m->nneurons < 1024 ? m->nneurons : 1024;
+    for (int i = 0; i < nn; i++) nnames[i] = m->neurons[i].name;
+    char saved[512];
+    push(w, "stimuli", saved, sizeof saved);
+    for (SNode *c = ss->child; c; c = c->next) {
+        if (!valid_name(c->key))
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s:%d:%d: %s.%s: stimulus names use letters, digits, '_', '-', '.'",
+                              c->file, c->key_line, c->key_col, w->path, c->key);
+        StimulusDef *d = &m->stimuli[m->nstimuli++];
+        snprintf(d->name, sizeof d->name, "%s", c->key);
+        d->end = INFINITY;
+        char s2[512];
+        push(w, c->key, s2, sizeof s2);
+        if (c->kind != SN_MAP) return fail_at(w, c, "", "expected a mapping of stimulus keys, got %s", kind_name(c));
+        if (CHECK_KEYS(w, c, keys)) return w->err->code;
+        if (get_name_ref(w, c, "neuron", nnames, nn, "neuron", 1, &d->neuron)) return w->err->code;
+        int prof = LOAD_CONSTANT;
+        if (get_enum(w, c, "profile", profiles, 4, &prof)) return w->err->code;
+        d->profile = (LoadProfile)prof;
+        SNode *an = stree_get(c, "amplitude_nA");
+        if (get_number(w, c, "amplitude_nA", (Range){-1e4, 1e4, 0, 0, "nA"}, &d->amplitude)) return w->err->code;
+        if (!an && d->profile != LOAD_TABLE) return fail_at(w, c, "amplitude_nA", "missing required key: the injected current in nA%s", "");
+        if (get_number(w, c, "start", (Range){0, 1e6, 0, 0, "s"}, &d->start)) return w->err->code;
+        SNode *endn = stree_get(c, "end");
+        double end = 0;
+        if (get_number(w, c, "end", (Range){0, 1e6, 0, 0, "s"}, &end)) return w->err->code;
+        if (endn) {
+            if (!(end > d->start))
+                return fail_at(w, endn, "end", "the stimulus ends before it starts (end must be greater than start)%s", "");
+            d->end = end;
+        }
+        if (get_number(w, c, "ramp_time", (Range){0, 1e6, 1, 0, "s"}, &d->ramp_time)) return w->err->code;
+        if (d->profile == LOAD_RAMP && d->ramp_time <= 0) return fail_at(w, c, "ramp_time", "profile ramp needs ramp_time > 0 [s]%s", "");
+        SNode *tab = take(c, "table");
+        if (d->profile == LOAD_TABLE) {
+            if (!tab || tab->kind != SN_SEQ || stree_count(tab) < 1)
+                return fail_at(w, tab ? tab : c, "table", "profile table needs table: [[t, I], ...] with t in s and I in nA%s", "");
+            d->ntable = stree_count(tab);
+            d->table = calloc((size_t)d->ntable * 2, sizeof(double));
+            if (!d->table) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+            int r = 0;
+            for (SNode *row = tab->child; row; row = row->next, r++) {
+                char rk[64];
+                snprintf(rk, sizeof rk, "table[%d]", r);
+                if (row->kind != SN_SEQ || stree_count(row) != 2)
+                    return fail_at(w, row, rk, "expected a row [t, I] (s, nA), got %s", kind_name(row));
+                int k = 0;
+                for (SNode *v = row->child; v; v = v->next, k++) {
+                    Range rr = k == 0 ? (Range){0, 1e6, 0, 0, "s"} : (Range){-1e4, 1e4, 0, 0, "nA"};
+                    if (scalar_number(w, v, rk, &rr, &d->table[r * 2 + k])) return w->err->code;
+                }
+                if (r > 0 && !(d->table[r * 2] > d->table[(r - 1) * 2]))
+                    return fail_at(w, row, rk, "table times must increase strictly%s", "");
+            }
+        } else if (tab) {
+            return fail_at(w, tab, "table", "table is only used with profile: table%s", "");
+        }
+        pop(w, s2);
+    }
+    pop(w, saved);
+    return 0;
+}
+
+static int read_render(Walk *w, ElbowModel *m, SNode *root) {
+    static const char *const keys[] = {"enabled", "width", "height", "fps", "view", "camera", "fov_deg",
+                                       "distance", "background", "draw", "muscle_width_by_force", "video"};
+    static const char *const ckeys[] = {"eye", "target", "up"};
+    static const char *const dkeys[] = {"muscles", "loads", "axes", "grid", "overlay"};
+    static const char *const views[] = {"front", "side", "top", "follow", "custom"};
+    RenderDef *r = &m->render;
+    SNode *n;
+    if (get_map(w, root, "render", &n)) return w->err->code;
+    if (!n) return 0;
+    char saved[512];
+    push(w, "render", saved, sizeof saved);
+    if (CHECK_KEYS(w, n, keys)) return w->err->code;
+    if (get_bool(w, n, "enabled", &r->enabled)) return w->err->code;
+    if (get_int(w, n, "width", 16, 8192, &r->width)) return w->err->code;
+    if (get_int(w, n, "height", 16, 8192, &r->height)) return w->err->code;
+    if (get_number(w, n, "fps", (Range){0, 1000, 1, 0, "frames per simulated second"}, &r->fps)) return w->err->code;
+    int view = (int)r->view;
+    if (get_enum(w, n, "view", views, 5, &view)) return w->err->code;
+    r->view = (CameraView)view;
+    SNode *cn;
+    if (get_map(w, n, "camera", &cn)) return w->err->code;
+    if (cn) {
+        char s2[512];
+        push(w, "camera", s2, sizeof s2);
+        if (CHECK_KEYS(w, cn, ckeys)) return w->err->code;
+        if (get_vec(w, cn, "eye", 3, (Range){-100, 100, 0, 0, "m"}, r->eye, NULL)) return w->err->code;
+        if (get_vec(w, cn, "target", 3, (Range){-100, 100, 0, 0, "m"}, r->target, NULL)) return w->err->code;
+        if (get_vec(w, cn, "up", 3, (Range){-1e3, 1e3, 0, 0, ""}, r->up, NULL)) return w->err->code;
+        if (!stree_get(n, "view")) r->view = VIEW_CUSTOM;
+        double d[3], c[3];
+        v3_sub(d, r->target, r->eye);
+        if (v3_norm(d) < 1e-6) return fail_at(w, cn, "eye", "the camera eye and target must differ%s", "");
+        v3_cross(c, d, r->up);
+        if (v3_norm(c) < 1e-9 * v3_norm(d)) return fail_at(w, cn, "up", "the camera up vector must not be parallel to the view direction (or zero)%s", "");
+        pop(w, s2);
+    }
+    if (get_number(w, n, "fov_deg", (Range){1, 170, 0, 0, "deg"}, &r->fov_deg)) return w->err->code;
+    if (get_number(w, n, "distance", (Range){0.01, 100, 0, 0, "m"}, &r->distance)) return w->err->code;
+    if (get_vec(w, n, "background", 3, (Range){0, 1, 0, 0, ""}, r->background, NULL)) return w->err->code;
+    SNode *dn;
+    if (get_map(w, n, "draw", &dn)) return w->err->code;
+    if (dn) {
+        char s2[512];
+        push(w, "draw", s2, sizeof s2);
+        if (CHECK_KEYS(w, dn, dkeys)) return w->err->code;
+        if (get_bool(w, dn, "muscles", &r->draw_muscles)) return w->err->code;
+        if (get_bool(w, dn, "loads", &r->draw_loads)) return w->err->code;
+        if (get_bool(w, dn, "axes", &r->draw_axes)) return w->err->code;
+        if (get_bool(w, dn, "grid", &r->draw_grid)) return w->err->code;
+        if (get_bool(w, dn, "overlay", &r->draw_overlay)) return w->err->code;
+        pop(w, s2);
+    }
+    if (get_bool(w, n, "muscle_width_by_force", &r->muscle_width_by_force)) return w->err->code;
+    if (get_bool(w, n, "video", &r->video)) return w->err->code;
     pop(w, saved);
     return 0;
 }
@@ -636,8 +1058,8 @@ static int cross_checks(Walk *w, ElbowModel *m, SNode *root) {
 }
 
 int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowError *err) {
-    static const char *const rkeys[] = {"model", "experiment", "output"};
-    static const char *const mkeys[] = {"bodies", "elbow"};
+    static const char *const rkeys[] = {"model", "experiment", "output", "render"};
+    static const char *const mkeys[] = {"bodies", "elbow", "neurons", "muscle_defaults", "muscles"};
     Walk w;
     memset(&w, 0, sizeof w);
     w.err = err;
@@ -655,10 +1077,13 @@ int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowErr
     if (CHECK_KEYS(&w, model, mkeys)) return err->code;
     if (read_bodies(&w, m, model)) return err->code;
     if (read_elbow(&w, m, model)) return err->code;
+    if (read_neurons(&w, m, model)) return err->code;
+    if (read_muscles(&w, m, model)) return err->code;
     pop(&w, saved);
     /* gravity before loads (weight_kg uses it): read_experiment reads gravity first */
     if (read_experiment(&w, m, root)) return err->code;
     if (read_output(&w, m, root)) return err->code;
+    if (read_render(&w, m, root)) return err->code;
     if (cross_checks(&w, m, root)) return err->code;
     if (!m->output.name[0]) {
         const char *base = strrchr(scene_path, '/');

@@ -43,6 +43,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "path.h"
 #include "vec3.h"
 
 /* ------------------------------------------------------------------ poses --- */
@@ -180,6 +181,23 @@ void sim_set_coordinates(SimState *s, double flexion, double pronation, double f
     sim_measure(s);
 }
 
+void sim_cache_poses(SimState *s) {
+    const ElbowModel *m = s->model;
+    for (int i = 0; i < m->nbodies; i++) {
+        if (!s->body[i]) continue;
+        sim_body_pose(s, i, s->pose_R[i], s->pose_t[i]);
+        const dReal *c = dBodyGetPosition(s->body[i]), *v = dBodyGetLinearVel(s->body[i]),
+                    *w = dBodyGetAngularVel(s->body[i]);
+        v3_set(s->pose_com[i], c[0], c[1], c[2]);
+        v3_set(s->pose_v[i], v[0], v[1], v[2]);
+        v3_set(s->pose_w[i], w[0], w[1], w[2]);
+    }
+    sim_flexion_axis_world(s, s->axis_flexion_w);
+    sim_pronation_axis_world(s, s->axis_pronation_w);
+    sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, s->trochlea_w);
+    sim_point_world(s, m->elbow.humerus, m->elbow.capitulum, s->capitulum_w);
+}
+
 /* ------------------------------------------------------------- measurement --- */
 
 /* decomposes a relative rotation M (reference frame) in the orthonormal basis (a, b, c):
@@ -213,6 +231,7 @@ static double body_kinetic(dBodyID b) {
 
 void sim_measure(SimState *s) {
     const ElbowModel *m = s->model;
+    sim_cache_poses(s);
     const ElbowDef *d = &m->elbow;
     double Rh[9], th[3], Ru[9], tu[3], Rr[9], tr[3], M[9], RT[9];
     sim_body_pose(s, d->humerus, Rh, th);
@@ -411,15 +430,50 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     dJointID held[3] = {s->joint_humeroulnar, s->joint_ulna_axial, s->joint_humeroradial};
     for (int k = 0; k < 3; k++)
         if (held[k]) dJointSetFeedback(held[k], &s->feedback[k]);
+    /* muscle and neuron state */
+    if (m->nmuscles) s->muscle = calloc((size_t)m->nmuscles, sizeof *s->muscle);
+    if (m->nneurons) {
+        s->neuron = calloc((size_t)m->nneurons, sizeof *s->neuron);
+        s->neuron_current = calloc((size_t)m->nneurons, sizeof *s->neuron_current);
+    }
+    if ((m->nmuscles && !s->muscle) || (m->nneurons && (!s->neuron || !s->neuron_current))) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory for %d muscles", m->nmuscles);
+        sim_destroy(s);
+        return NULL;
+    }
+    for (int k = 0; k < m->nneurons; k++) s->neuron[k] = neuron_init_state();
     double f0 = x->lock_flexion ? x->lock_flexion_value : x->initial_flexion;
     double p0 = x->lock_pronation ? x->lock_pronation_value : x->initial_pronation;
     sim_set_coordinates(s, f0, p0, x->lock_flexion ? 0.0 : x->initial_flexion_velocity,
                         x->lock_pronation ? 0.0 : x->initial_pronation_velocity);
+    /* muscles start at their initial path; linear-hill rest length and width default to it
+     * (AnimatLab sets RestingLength to the attachment distance when a muscle is made) */
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleDef *md = &m->muscles[i];
+        MuscleState *ms = &s->muscle[i];
+        path_update(s, i);
+        if (ms->length <= 0) {
+            elbow_fail(err, ELBOW_EXIT_SCENE, "%s: muscle '%s': its path has zero length (coincident points)",
+                       m->scene_path, md->name);
+            sim_destroy(s);
+            return NULL;
+        }
+        ms->linear_hill_params = linear_hill_with_rest_length(md->linear_hill, ms->length);
+        ms->linear_hill = linear_hill_init_state(ms->length);
+        ms->voltage = md->neuron >= 0 ? neuron_membrane_voltage(&m->neurons[md->neuron].params, &s->neuron[md->neuron])
+                                      : SIM_PASSIVE_VOLTAGE;
+        ms->excitation = muscle_excitation(md, ms->voltage);
+        ms->activation = md->law == MUSCLE_HILL_FLV ? fmax(md->hill_flv.min_activation, ms->excitation) : 0.0;
+        ms->fiber_length = 0;
+    }
     return s;
 }
 
 void sim_destroy(SimState *s) {
     if (!s) return;
+    free(s->muscle);
+    free(s->neuron);
+    free(s->neuron_current);
     if (s->world) {
         dWorldDestroy(s->world); /* destroys its bodies and joints */
         dCloseODE();
@@ -540,17 +594,99 @@ static int check_fault(SimState *s) {
     return 0;
 }
 
+double muscle_excitation(const MuscleDef *md, double voltage) {
+    if (md->law != MUSCLE_HILL_FLV) return 0.0;
+    if (md->neuron < 0) return md->excitation;
+    double span = md->neuron_full_mV - md->neuron_zero_mV;
+    double u = span != 0 ? (1000.0 * voltage - md->neuron_zero_mV) / span : 0.0;
+    return fmin(1.0, fmax(0.0, u));
+}
+
+double stimulus_current(const StimulusDef *st, double t) {
+    if (st->profile == LOAD_TABLE) {
+        const double *T = st->table;
+        int n = st->ntable;
+        if (t < st->start || t >= st->end) return 0.0;
+        if (t <= T[0]) return T[1];
+        if (t >= T[(n - 1) * 2]) return T[(n - 1) * 2 + 1];
+        int i = 0;
+        while (i + 1 < n && T[(i + 1) * 2] <= t) i++;
+        double a = (t - T[i * 2]) / (T[(i + 1) * 2] - T[i * 2]);
+        return T[i * 2 + 1] + a * (T[(i + 1) * 2 + 1] - T[i * 2 + 1]);
+    }
+    if (t < st->start || t >= st->end) return 0.0;
+    if (st->profile == LOAD_RAMP) return st->amplitude * fmin(1.0, (t - st->start) / st->ramp_time);
+    return st->amplitude;
+}
+
+/* geometry + force law + application for every muscle; returns their total power */
+static double muscle_stage(SimState *s, double dt) {
+    const ElbowModel *m = s->model;
+    double power = 0.0;
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleDef *md = &m->muscles[i];
+        MuscleState *ms = &s->muscle[i];
+        path_update(s, i);
+        double T;
+        if (md->law == MUSCLE_LINEAR_HILL) {
+            const LinearHillParams *p = &ms->linear_hill_params;
+            /* AnimatLab order: the muscle uses the voltage its neuron had after the last step */
+            T = linear_hill_step(p, &ms->linear_hill, ms->length, ms->voltage, dt);
+            double st = linear_hill_stimulus_tension(p, ms->voltage);
+            ms->active_force = linear_hill_length_tension(p, ms->length) * st;
+            ms->activation = p->st_amplitude > 0 ? fmin(1.0, st / p->st_amplitude) : 0.0;
+        } else {
+            ms->activation = hill_flv_activation_step(&md->hill_flv, ms->activation, ms->excitation, dt);
+            HillFlvResult r = hill_flv_rigid(&md->hill_flv, ms->length, ms->speed, ms->activation);
+            T = r.tendon_force;
+            ms->active_force = r.active_force;
+            ms->fiber_length = r.fiber_length;
+        }
+        ms->tension = T;
+        ms->power = -T * ms->speed;
+        power += ms->power;
+        if (T > 0) path_apply_tension(s, i, T);
+    }
+    return power;
+}
+
+/* stimuli -> neurons (exact exponential sub-steps of at most 0.2 ms) -> muscle inputs */
+static void neuron_stage(SimState *s, double t_start, double dt) {
+    const ElbowModel *m = s->model;
+    if (!m->nneurons) return;
+    for (int k = 0; k < m->nneurons; k++) s->neuron_current[k] = 0.0;
+    for (int j = 0; j < m->nstimuli; j++)
+        s->neuron_current[m->stimuli[j].neuron] += stimulus_current(&m->stimuli[j], t_start);
+    int sub = (int)ceil(dt / NEURON_DEFAULT_DT_S - 1e-9);
+    if (sub < 1) sub = 1;
+    for (int k = 0; k < m->nneurons; k++)
+        for (int q = 0; q < sub; q++)
+            neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt / sub);
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleDef *md = &m->muscles[i];
+        if (md->neuron < 0) continue;
+        s->muscle[i].voltage = neuron_membrane_voltage(&m->neurons[md->neuron].params, &s->neuron[md->neuron]);
+        s->muscle[i].excitation = muscle_excitation(md, s->muscle[i].voltage);
+    }
+}
+
 int sim_step(SimState *s) {
     if (s->fault) return ELBOW_EXIT_SIM_FAULT;
     const double dt = s->model->experiment.timestep;
+    const double t_start = s->time;
     double power = 0.0;
-    /* apply: external loads and joint damping (muscles add theirs here too) */
+    /* muscles: path geometry, force law, tension along the path */
+    double muscle_power = muscle_stage(s, dt);
+    /* external loads and joint damping */
     apply_loads_and_damping(s, &power);
     /* integrate */
     dWorldStep(s->world, dt);
     s->step++;
     s->time = (double)s->step * dt;
-    s->work_in += power * dt;
+    s->work_in += (power + muscle_power) * dt;
+    s->muscle_work += muscle_power * dt;
+    /* neurons integrate over the step; muscles see the result next step */
+    neuron_stage(s, t_start, dt);
     /* measure and check */
     sim_measure(s);
     return check_fault(s);

@@ -16,6 +16,33 @@
 
 #include "model.h"
 
+#define SIM_MAX_PATH_SEGMENTS (ELBOW_MAX_PATH_POINTS + 4)
+
+/* per-muscle state; written by the muscle stages of sim_step */
+typedef struct {
+    /* stage geometry */
+    double length;             /* [m] path length */
+    double speed;              /* [m/s] dL/dt, > 0 lengthening */
+    double moment_arm[2];      /* [m] -dL/dq for flexion and pronation */
+    int nactive;               /* active path points this step (conditional points dropped) */
+    double point_world[SIM_MAX_PATH_SEGMENTS][3]; /* [m] active points, wrap tangent points inserted */
+    int point_body[SIM_MAX_PATH_SEGMENTS];        /* body each point is on */
+    double point_ref[SIM_MAX_PATH_SEGMENTS][3];   /* [m] the same points in their body's reference frame */
+    int wrapped[SIM_MAX_PATH_SEGMENTS];           /* segment k -> k+1 is an arc on wrap wrapped[k]-1 (0 = straight) */
+    /* stage activation */
+    double voltage;            /* [V] driving neuron's membrane voltage (linear-hill input) */
+    double excitation;         /* hill-flv excitation 0..1 */
+    double activation;         /* 0..1: hill-flv activation; linear-hill A / max active force */
+    double active_force;       /* [N] linear-hill A = TL ST; hill-flv F0 a fL fV */
+    /* stage force */
+    double tension;            /* [N] applied along the path */
+    double power;              /* [W] -T dL/dt, delivered to the bodies */
+    LinearHillState linear_hill; /* law linear-hill */
+    LinearHillParams linear_hill_params; /* law linear-hill: the model's, with rest length and
+                                            width resolved from the initial path (sim_create) */
+    double fiber_length;       /* [m] hill-flv */
+} MuscleState;
+
 typedef struct SimState {
     const ElbowModel *model;         /* borrowed; must outlive the state */
 
@@ -32,9 +59,26 @@ typedef struct SimState {
     double ulna_axis[3];             /* unit, reference frame: ulna long axis (T->U) made perpendicular to the flexion axis */
     double radius_ref_dir[3];        /* unit, reference frame: perpendicular to the pronation axis */
 
+    /* pose cache: written by sim_cache_poses at the start of each step (and by
+     * sim_set_coordinates); the muscle stages read it instead of asking ODE per point */
+    double pose_R[ELBOW_MAX_BODIES][9]; /* reference -> world rotation of each body's root */
+    double pose_t[ELBOW_MAX_BODIES][3]; /* [m] x = R p + t */
+    double pose_com[ELBOW_MAX_BODIES][3]; /* [m] world centre of mass of the root */
+    double pose_v[ELBOW_MAX_BODIES][3];   /* [m/s] its velocity */
+    double pose_w[ELBOW_MAX_BODIES][3];   /* [rad/s] angular velocity */
+    double axis_flexion_w[3];        /* unit, world */
+    double axis_pronation_w[3];      /* unit, world */
+    double trochlea_w[3], capitulum_w[3]; /* [m] world */
+
     /* time: written by sim_step */
     double time;                     /* [s] */
     long step;                       /* steps taken */
+
+    /* muscles and neurons: [nmuscles], [nneurons], allocated by sim_create */
+    MuscleState *muscle;
+    NeuronState *neuron;
+    double *neuron_current;          /* [nA] injected during the last step, per neuron */
+    double muscle_work;              /* [J] work done by the muscles on the bodies */
 
     /* stage apply: external loads in effect during the last step */
     double load_force[ELBOW_MAX_LOADS][3]; /* [N] world frame */
@@ -58,6 +102,20 @@ typedef struct SimState {
     int fault;                       /* nonzero once the state became non-finite or exploded */
     char fault_msg[512];             /* when, what, likely cause */
 } SimState;
+
+/* cached world position and velocity of a reference-frame point on a body */
+static inline void sim_cached_point(const SimState *s, int root, const double p[3], double x[3],
+                                    double v[3]) {
+    const double *R = s->pose_R[root], *t = s->pose_t[root];
+    for (int k = 0; k < 3; k++) x[k] = R[3 * k] * p[0] + R[3 * k + 1] * p[1] + R[3 * k + 2] * p[2] + t[k];
+    if (v) {
+        const double *w = s->pose_w[root], *c = s->pose_com[root], *vc = s->pose_v[root];
+        double r0 = x[0] - c[0], r1 = x[1] - c[1], r2 = x[2] - c[2];
+        v[0] = vc[0] + w[1] * r2 - w[2] * r1;
+        v[1] = vc[1] + w[2] * r0 - w[0] * r2;
+        v[2] = vc[2] + w[0] * r1 - w[1] * r0;
+    }
+}
 
 /* builds the ODE world from the model and sets the initial pose; NULL + message on error */
 SimState *sim_create(const ElbowModel *m, ElbowError *err);
@@ -84,6 +142,14 @@ void sim_flexion_axis_world(const SimState *s, double out[3]);
 void sim_pronation_axis_world(const SimState *s, double out[3]);
 /* the load a LoadDef applies at time t [s] */
 void sim_load_at(const LoadDef *l, double t, double out[3]);
+/* input voltage of a muscle without a neuron [V]: far below any stimulus-tension curve */
+#define SIM_PASSIVE_VOLTAGE (-1.0)
+/* hill-flv excitation from the driving neuron's voltage [V] (or the constant excitation) */
+double muscle_excitation(const MuscleDef *md, double voltage);
+/* current [nA] a stimulus injects at time t [s] */
+double stimulus_current(const StimulusDef *st, double t);
+/* refreshes the pose cache from the ODE bodies */
+void sim_cache_poses(SimState *s);
 /* recomputes the measured quantities from the ODE bodies (done by sim_step) */
 void sim_measure(SimState *s);
 /* places the mechanism at the given coordinates with the given rates (tests, initial pose) */
