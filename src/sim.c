@@ -535,10 +535,13 @@ static void apply_loads_and_damping(SimState *s, double *power) {
         sim_load_at(l, s->time, f);
         v3_copy(s->load_force[i], f);
         if (f[0] == 0 && f[1] == 0 && f[2] == 0) continue;
+        /* s->load_force keeps the force for the end-of-step power (held_power) */
         sim_add_force(s, l->body, l->point, f);
         sim_point_velocity(s, l->body, l->point, v);
         *power += v3_dot(f, v);
     }
+    s->damping_torque[0] = -d->flexion_damping * s->flexion_rate;
+    s->damping_torque[1] = -d->pronation_damping * s->pronation_rate;
     if (d->flexion_damping > 0) {
         double fw[3], tq[3];
         sim_flexion_axis_world(s, fw);
@@ -556,6 +559,21 @@ static void apply_loads_and_damping(SimState *s, double *power) {
         dBodyAddTorque(s->body[d->ulna], -tq[0], -tq[1], -tq[2]);
         *power += -d->pronation_damping * s->pronation_rate * s->pronation_rate;
     }
+}
+
+/* power of the loads and damping torques of the last step at the velocities after it */
+static double held_power(const SimState *s) {
+    const ElbowModel *m = s->model;
+    double power = 0.0;
+    for (int i = 0; i < m->nloads; i++) {
+        const double *f = s->load_force[i];
+        if (f[0] == 0 && f[1] == 0 && f[2] == 0) continue;
+        double v[3];
+        sim_point_velocity(s, m->loads[i].body, m->loads[i].point, v);
+        power += v3_dot(f, v);
+    }
+    power += s->damping_torque[0] * s->flexion_rate + s->damping_torque[1] * s->pronation_rate;
+    return power;
 }
 
 static int check_fault(SimState *s) {
@@ -619,14 +637,17 @@ double stimulus_current(const StimulusDef *st, double t) {
     return st->amplitude;
 }
 
-/* geometry + force law + application for every muscle; returns their total power */
-static double muscle_stage(SimState *s, double dt) {
+/* geometry + force law + application for every muscle. Returns the power of this step's
+ * tensions at the start of the step and, through *power_prev_end, the power of the last
+ * step's tensions at its end (the same path speed): the two halves of the trapezoid. */
+static double muscle_stage(SimState *s, double dt, double *power_prev_end) {
     const ElbowModel *m = s->model;
-    double power = 0.0;
+    double power = 0.0, prev_end = 0.0;
     for (int i = 0; i < m->nmuscles; i++) {
         const MuscleDef *md = &m->muscles[i];
         MuscleState *ms = &s->muscle[i];
         path_update(s, i);
+        prev_end += -ms->tension_prev * ms->speed;
         double T;
         if (md->law == MUSCLE_LINEAR_HILL) {
             const LinearHillParams *p = &ms->linear_hill_params;
@@ -643,10 +664,12 @@ static double muscle_stage(SimState *s, double dt) {
             ms->fiber_length = r.fiber_length;
         }
         ms->tension = T;
+        ms->tension_prev = T;
         ms->power = -T * ms->speed;
         power += ms->power;
         if (T > 0) path_apply_tension(s, i, T);
     }
+    *power_prev_end = prev_end;
     return power;
 }
 
@@ -674,20 +697,23 @@ int sim_step(SimState *s) {
     if (s->fault) return ELBOW_EXIT_SIM_FAULT;
     const double dt = s->model->experiment.timestep;
     const double t_start = s->time;
-    double power = 0.0;
+    double power = 0.0, muscle_prev_end = 0.0;
     /* muscles: path geometry, force law, tension along the path */
-    double muscle_power = muscle_stage(s, dt);
+    double muscle_power = muscle_stage(s, dt, &muscle_prev_end);
     /* external loads and joint damping */
     apply_loads_and_damping(s, &power);
     /* integrate */
     dWorldStep(s->world, dt);
     s->step++;
     s->time = (double)s->step * dt;
-    s->work_in += (power + muscle_power) * dt;
-    s->muscle_work += muscle_power * dt;
     /* neurons integrate over the step; muscles see the result next step */
     neuron_stage(s, t_start, dt);
     /* measure and check */
     sim_measure(s);
+    /* work: trapezoid of force . velocity over the step (the muscles' end-of-step half is
+     * added at the next step, when their path speed is computed anyway) */
+    double muscle_half = 0.5 * dt * (muscle_power + muscle_prev_end);
+    s->muscle_work += muscle_half;
+    s->work_in += muscle_half + 0.5 * dt * (power + held_power(s));
     return check_fault(s);
 }

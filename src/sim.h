@@ -36,6 +36,7 @@ typedef struct {
     double active_force;       /* [N] linear-hill A = TL ST; hill-flv F0 a fL fV */
     /* stage force */
     double tension;            /* [N] applied along the path */
+    double tension_prev;       /* [N] applied in the step before (for the work integral) */
     double power;              /* [W] -T dL/dt, delivered to the bodies */
     LinearHillState linear_hill; /* law linear-hill */
     LinearHillParams linear_hill_params; /* law linear-hill: the model's, with rest length and
@@ -78,7 +79,9 @@ typedef struct SimState {
     MuscleState *muscle;
     NeuronState *neuron;
     double *neuron_current;          /* [nA] injected during the last step, per neuron */
-    double muscle_work;              /* [J] work done by the muscles on the bodies */
+    double muscle_work;              /* [J] work done by the muscles on the bodies (trapezoidal in
+                                        the path speed, so it lags the state by half a step) */
+    double damping_torque[2];        /* [N m] flexion, pronation damping torques of the last step */
 
     /* stage apply: external loads in effect during the last step */
     double load_force[ELBOW_MAX_LOADS][3]; /* [N] world frame */
@@ -96,7 +99,9 @@ typedef struct SimState {
     double ulna_varus;               /* [rad] ulna rotation about (flexion x long axis): 0 when the loop closes */
     double kinetic_energy;           /* [J] */
     double potential_energy;         /* [J] gravity, relative to the reference pose */
-    double work_in;                  /* [J] work done on the bodies by loads, muscles and damping */
+    double work_in;                  /* [J] work done on the bodies by loads, muscles and damping:
+                                        force x (velocity before + after the step)/2 x dt, the
+                                        rule that matches the integrator's kinetic energy */
 
     /* fault detection: written by sim_step */
     int fault;                       /* nonzero once the state became non-finite or exploded */

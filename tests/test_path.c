@@ -1,0 +1,245 @@
+/* Muscle paths and muscle-driven runs against hand computation and physics. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "path.h"
+#include "run.h"
+#include "sim.h"
+#include "test.h"
+#include "vec3.h"
+
+static ElbowModel g_model;
+
+static SimState *make(const char *scene, const char *const *sets, int n) {
+    ElbowError err = {0, ""};
+    model_free(&g_model);
+    if (run_load_model(scene, sets, n, &g_model, &err)) {
+        fprintf(stderr, "load failed: %s\n", err.msg);
+        return NULL;
+    }
+    SimState *s = sim_create(&g_model, &err);
+    if (!s) fprintf(stderr, "sim_create failed: %s\n", err.msg);
+    return s;
+}
+
+/* two-point muscle: length is the distance of the world points; speed the projection of
+ * their relative velocity, both by hand from the bodies */
+static int test_straight_length_and_speed(void) {
+    SimState *s = make("scenes/elbow.yaml", NULL, 0);
+    ENSURE(s);
+    int i = model_find_muscle(&g_model, "pronator_quadratus");
+    int j = model_find_muscle(&g_model, "anconeus");
+    ENSURE(i >= 0 && j >= 0);
+    sim_set_coordinates(s, DEG2RAD(70), DEG2RAD(20), DEG2RAD(50), DEG2RAD(-40));
+    /* anconeus without its wrap engaged at this pose? check both straight cases: the
+     * pronator quadratus with its wrap disengaged near neutral is straight */
+    path_update(s, i);
+    const MuscleDef *md = &g_model.muscles[i];
+    ENSURE(s->muscle[i].nactive == 2);
+    double a[3], b[3], va[3], vb[3], d[3], dv[3];
+    sim_point_world(s, md->points[0].body, md->points[0].point, a);
+    sim_point_world(s, md->points[1].body, md->points[1].point, b);
+    sim_point_velocity(s, md->points[0].body, md->points[0].point, va);
+    sim_point_velocity(s, md->points[1].body, md->points[1].point, vb);
+    v3_sub(d, b, a);
+    v3_sub(dv, vb, va);
+    double L = v3_norm(d), Ld = v3_dot(d, dv) / L;
+    printf("  length %.6f m (hand %.6f), speed %.6f m/s (hand %.6f)\n", s->muscle[i].length, L, s->muscle[i].speed, Ld);
+    ENSURE_NEAR(s->muscle[i].length, L, 1e-12);
+    ENSURE_NEAR(s->muscle[i].speed, Ld, 1e-12);
+    ENSURE(fabs(Ld) > 1e-4); /* it really moves */
+    sim_destroy(s);
+    return 0;
+}
+
+/* moment arm = -dL/dq by central differences, every muscle, several poses */
+static int test_moment_arm_is_minus_dl_dq(void) {
+    SimState *s = make("scenes/elbow.yaml", NULL, 0);
+    ENSURE(s);
+    const double poses[][2] = {{10, -60}, {45, 0}, {90, 30}, {120, 70}, {140, -20}};
+    const double h = 1e-6;
+    double worst = 0;
+    for (size_t k = 0; k < sizeof poses / sizeof poses[0]; k++) {
+        double qf = DEG2RAD(poses[k][0]), qp = DEG2RAD(poses[k][1]);
+        for (int i = 0; i < g_model.nmuscles; i++) {
+            for (int c = 0; c < 2; c++) {
+                double lp, lm;
+                sim_set_coordinates(s, qf + (c == 0 ? h : 0), qp + (c == 1 ? h : 0), 0, 0);
+                path_update(s, i);
+                lp = s->muscle[i].length;
+                sim_set_coordinates(s, qf - (c == 0 ? h : 0), qp - (c == 1 ? h : 0), 0, 0);
+                path_update(s, i);
+                lm = s->muscle[i].length;
+                sim_set_coordinates(s, qf, qp, 0, 0);
+                path_update(s, i);
+                double fd = -(lp - lm) / (2 * h);
+                double diff = fabs(fd - s->muscle[i].moment_arm[c]);
+                if (diff > 1e-6)
+                    fprintf(stderr, "  %s coordinate %d at (%g, %g): analytic %.7f fd %.7f\n", g_model.muscles[i].name, c,
+                            poses[k][0], poses[k][1], s->muscle[i].moment_arm[c], fd);
+                worst = fmax(worst, diff);
+            }
+        }
+    }
+    printf("  worst |r - (-dL/dq)| over %d muscles x 5 poses x 2 coordinates: %.3g m\n", g_model.nmuscles, worst);
+    ENSURE(worst < 1e-6);
+    sim_destroy(s);
+    return 0;
+}
+
+/* the wrapped path equals the geodesic on the cylinder, computed by hand: P = (0, d, 0),
+ * Q = (0, -d, h) relative to the axis, radius r, round the +x side:
+ *   l1 = l2 = sqrt(d^2 - r^2), arc angle = pi - 2 acos(r/d), L = sqrt((2 l1 + r arc)^2 + h^2) */
+static int test_wrap_geodesic(void) {
+    SimState *s = make("tests/scenes/wrap_test.yaml", NULL, 0);
+    ENSURE(s);
+    int i = model_find_muscle(&g_model, "over_cylinder");
+    ENSURE(i >= 0);
+    path_update(s, i);
+    const double d = 0.10, r = 0.03, hz = 0.04;
+    double l1 = sqrt(d * d - r * r), arc = ELBOW_PI - 2 * acos(r / d);
+    double L = sqrt(pow(2 * l1 + r * arc, 2) + hz * hz);
+    printf("  wrapped length %.9f m, geodesic %.9f m, straight %.9f m, points %d\n", s->muscle[i].length, L,
+           sqrt(4 * d * d + hz * hz), s->muscle[i].nactive);
+    ENSURE(s->muscle[i].nactive == 4);
+    ENSURE_NEAR(s->muscle[i].length, L, 1e-12);
+    /* the tangent points lie on the cylinder surface, on the +x side (side -1 about +z from +y to -y) */
+    for (int k = 1; k <= 2; k++) {
+        const double *x = s->muscle[i].point_world[k];
+        ENSURE_NEAR(hypot(x[0], x[1]), r, 1e-12);
+        ENSURE(x[0] > 0);
+    }
+    /* the other side: the same path with side +1 goes round -x and has the same length */
+    const char *sets[] = {"model.muscles.over_cylinder.wrap=[{body: humerus, center: [0, 0, 0.30], axis: [0, 0, 1], radius: 0.03, after_point: 0, side: 1}]"};
+    sim_destroy(s);
+    s = make("tests/scenes/wrap_test.yaml", sets, 1);
+    ENSURE(s);
+    path_update(s, i);
+    ENSURE_NEAR(s->muscle[i].length, L, 1e-12);
+    ENSURE(s->muscle[i].point_world[1][0] < 0);
+    sim_destroy(s);
+    return 0;
+}
+
+/* a conditional via point is in the path only inside its range */
+static int test_conditional_point(void) {
+    SimState *s = make("tests/scenes/wrap_test.yaml", NULL, 0);
+    ENSURE(s);
+    int i = model_find_muscle(&g_model, "with_conditional");
+    sim_set_coordinates(s, DEG2RAD(30), 0, 0, 0);
+    path_update(s, i);
+    ENSURE(s->muscle[i].nactive == 2);
+    sim_set_coordinates(s, DEG2RAD(100), 0, 0, 0);
+    path_update(s, i);
+    ENSURE(s->muscle[i].nactive == 3);
+    sim_destroy(s);
+    return 0;
+}
+
+/* the forces a muscle applies deliver power -T dL/dt: sum over its points of F . v */
+static int test_muscle_power_equals_work_rate(void) {
+    SimState *s = make("scenes/elbow.yaml", NULL, 0);
+    ENSURE(s);
+    sim_set_coordinates(s, DEG2RAD(100), DEG2RAD(-30), DEG2RAD(80), DEG2RAD(60));
+    double worst = 0;
+    for (int i = 0; i < g_model.nmuscles; i++) {
+        path_update(s, i);
+        const MuscleState *ms = &s->muscle[i];
+        const double T = 25.0;
+        /* forces by the rule of path_apply_tension, recomputed here */
+        double power = 0, u_prev[3] = {0, 0, 0};
+        for (int k = 0; k < ms->nactive; k++) {
+            double u[3] = {0, 0, 0}, f[3], v[3];
+            if (k + 1 < ms->nactive && !ms->wrapped[k]) {
+                v3_sub(u, ms->point_world[k + 1], ms->point_world[k]);
+                v3_normalize(u);
+            }
+            v3_sub(f, u, u_prev);
+            v3_scale(f, f, T);
+            sim_point_velocity(s, ms->point_body[k], ms->point_ref[k], v);
+            power += v3_dot(f, v);
+            v3_copy(u_prev, u);
+        }
+        worst = fmax(worst, fabs(power - (-T * ms->speed)));
+        ENSURE(fabs(ms->speed) > 1e-5 || i < 0);
+    }
+    printf("  worst |sum F.v - (-T dL/dt)| = %.3g W at T = 25 N\n", worst);
+    ENSURE(worst < 1e-10);
+    /* and over a run: with gravity, damping and loads off, the kinetic energy gained
+     * equals the work the muscles did */
+    const char *sets[] = {"experiment.gravity=[0,0,0]", "experiment.stimuli.b.neuron=biceps_radius_mn",
+                          "experiment.stimuli.b.amplitude_nA=30", "experiment.stimuli.t.neuron=pronator_teres_mn",
+                          "experiment.stimuli.t.amplitude_nA=30", "model.elbow.flexion_limits_deg=[-90,180]",
+                          "model.elbow.pronation_limits_deg=[-175,175]"};
+    sim_destroy(s);
+    s = make("scenes/elbow.yaml", sets, 7);
+    ENSURE(s);
+    double ke0 = s->kinetic_energy, ke_max = 0;
+    worst = 0;
+    for (int k = 0; k < 1500; k++) {
+        ENSURE(sim_step(s) == 0);
+        ke_max = fmax(ke_max, s->kinetic_energy);
+        worst = fmax(worst, fabs(s->kinetic_energy - ke0 - s->muscle_work));
+    }
+    double gained = s->kinetic_energy - ke0;
+    printf("  after 1.5 s: kinetic energy gained %.5f J, muscle work %.5f J (flexion %.1f deg, pronation %.1f deg)\n",
+           gained, s->muscle_work, RAD2DEG(s->flexion), RAD2DEG(s->pronation));
+    /* the integrator is first order: the balance closes to O(dt) (1.2 mJ of a 55 mJ peak
+     * at 1 ms, 0.24 mJ at 0.2 ms) */
+    printf("  worst |KE gained - muscle work| %.3g J, peak kinetic energy %.3g J\n", worst, ke_max);
+    ENSURE(ke_max > 0.01);
+    ENSURE(worst < 0.03 * ke_max);
+    sim_destroy(s);
+    return 0;
+}
+
+/* isometric biceps under 27 nA (elbow and forearm locked): T -> (Kpe x + A)/(1 + Kpe/Kse)
+ * with x = 0 (rest length = initial length) and A = TL ST(-73 mV) = 7.03 N */
+static int test_isometric_biceps_end_to_end(void) {
+    const char *sets[] = {"experiment.lock.flexion_deg=90", "experiment.lock.pronation_deg=0",
+                          "experiment.stimuli.b.neuron=biceps_radius_mn", "experiment.stimuli.b.amplitude_nA=27",
+                          "experiment.stimuli.b.end=5"};
+    SimState *s = make("scenes/elbow.yaml", sets, 5);
+    ENSURE(s);
+    int i = model_find_muscle(&g_model, "biceps_radius");
+    for (int k = 0; k < 3000; k++) ENSURE(sim_step(s) == 0);
+    const LinearHillParams *p = &s->muscle[i].linear_hill_params;
+    double A = linear_hill_stimulus_tension(p, -0.073) * linear_hill_length_tension(p, s->muscle[i].length);
+    double x = s->muscle[i].length - p->rest_length;
+    double Tss = (p->kpe * x + A) / (1 + p->kpe / p->kse);
+    printf("  biceps %.4f N after 3 s, closed form %.4f N (A = %.3f N, x = %.2g m), voltage %.2f mV\n",
+           s->muscle[i].tension, Tss, A, x, 1000 * s->muscle[i].voltage);
+    ENSURE_NEAR(1000 * s->muscle[i].voltage, -73.0, 0.01);
+    ENSURE_NEAR(s->muscle[i].tension, Tss, 0.01);
+    ENSURE_NEAR(s->muscle[i].tension, 5.86, 0.02);
+    sim_destroy(s);
+    return 0;
+}
+
+/* a muscle-driven scene: no NaN over the whole run, and bit-identical twice */
+static int test_muscle_scene_deterministic(void) {
+    const char *sets[] = {"experiment.stimuli.b.neuron=biceps_radius_mn", "experiment.stimuli.b.amplitude_nA=30",
+                          "experiment.stimuli.u.neuron=biceps_ulna_mn", "experiment.stimuli.u.amplitude_nA=30",
+                          "experiment.stimuli.u.end=1", "model.muscles.triceps.law=hill-flv",
+                          "model.muscles.triceps.hill_flv.max_isometric_force=600"};
+    double out[2][4];
+    for (int r = 0; r < 2; r++) {
+        SimState *s = make("scenes/elbow.yaml", sets, 7);
+        ENSURE(s);
+        for (int k = 0; k < 2000; k++) {
+            ENSURE(sim_step(s) == 0);
+            for (int i = 0; i < g_model.nmuscles; i++) ENSURE(isfinite(s->muscle[i].tension) && isfinite(s->muscle[i].length));
+        }
+        out[r][0] = s->flexion;
+        out[r][1] = s->pronation;
+        out[r][2] = s->muscle[0].tension;
+        out[r][3] = s->muscle[3].tension;
+        sim_destroy(s);
+    }
+    ENSURE(memcmp(out[0], out[1], sizeof out[0]) == 0);
+    return 0;
+}
+
+TEST_MAIN(test_straight_length_and_speed, test_moment_arm_is_minus_dl_dq, test_wrap_geodesic,
+          test_conditional_point, test_muscle_power_equals_work_rate, test_isometric_biceps_end_to_end,
+          test_muscle_scene_deterministic)
