@@ -1170,8 +1170,64 @@ int scene_write_resolved(const ElbowModel *m, FILE *f) {
     double rx = atan2(-R[5], R[8]), rz = atan2(-R[1], R[0]);
     double rot[3] = {RAD2DEG(rx), RAD2DEG(ry), RAD2DEG(rz)};
     fprintf(f, "\n    humerus_rotation_deg: "); wvec(f, rot, 3, 1);
+    fputc('\n', f);
+    if (m->nneurons) fprintf(f, "  neurons:\n");
+    for (int i = 0; i < m->nneurons; i++) {
+        const NeuronParams *p = &m->neurons[i].params;
+        fprintf(f, "    %s: {rest_potential_mV: %.17g, time_constant_ms: %.17g, relative_size: %.17g}\n",
+                m->neurons[i].name, p->rest_potential_mV, p->time_constant_ms, p->relative_size);
+    }
+    static const char *const laws[] = {"linear-hill", "hill-flv"};
+    static const char *const coords[] = {"flexion", "pronation"};
+    if (m->nmuscles) fprintf(f, "  muscles:\n");
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleDef *d = &m->muscles[i];
+        fprintf(f, "    %s:\n      law: %s\n", d->name, laws[d->law]);
+        if (d->neuron >= 0) fprintf(f, "      neuron: %s\n", m->neurons[d->neuron].name);
+        else if (d->law == MUSCLE_HILL_FLV) fprintf(f, "      excitation: %.17g\n", d->excitation);
+        fprintf(f, "      excitation_from_neuron_mV: [%.17g, %.17g]\n", d->neuron_zero_mV, d->neuron_full_mV);
+        fprintf(f, "      path:\n");
+        for (int k = 0; k < d->npoints; k++) {
+            const PathPointDef *pp = &d->points[k];
+            fprintf(f, "        - {body: %s, point: ", m->bodies[pp->body].name);
+            wvec(f, pp->point, 3, 1);
+            if (pp->conditional)
+                fprintf(f, ", conditional: {coordinate: %s, range_deg: [%.17g, %.17g]}", coords[pp->coordinate],
+                        RAD2DEG(pp->range_min), RAD2DEG(pp->range_max));
+            fprintf(f, "}\n");
+        }
+        if (d->nwraps) fprintf(f, "      wrap:\n");
+        for (int k = 0; k < d->nwraps; k++) {
+            const WrapCylinderDef *wd = &d->wraps[k];
+            fprintf(f, "        - {body: %s, center: ", m->bodies[wd->body].name);
+            wvec(f, wd->center, 3, 1);
+            fprintf(f, ", axis: ");
+            wvec(f, wd->axis, 3, 1);
+            fprintf(f, ", radius: %.17g, after_point: %d, side: %d}\n", wd->radius, wd->after_point, wd->side);
+        }
+        const LinearHillParams *lh = &d->linear_hill;
+        fprintf(f, "      linear_hill:\n        kse: %.17g\n        kpe: %.17g\n        damping: %.17g\n"
+                   "        max_tension: %.17g\n        rest_length: %.17g\n        l_width: %.17g\n",
+                lh->kse, lh->kpe, lh->damping_b, lh->max_tension, lh->rest_length, lh->l_width);
+        fprintf(f, "        stimulus_tension: {x_offset_mV: %.17g, amplitude: %.17g, steepness_per_V: %.17g, "
+                   "y_offset: %.17g, use_limits: %s, lower_limit_mV: %.17g, lower_output: %.17g, "
+                   "upper_limit_mV: %.17g, upper_output: %.17g}\n",
+                1000 * lh->st_x_offset, lh->st_amplitude, lh->st_steepness, lh->st_y_offset,
+                lh->st_use_limits ? "true" : "false", 1000 * lh->st_lower_limit, lh->st_lower_output,
+                1000 * lh->st_upper_limit, lh->st_upper_output);
+        const HillFlvParams *hp = &d->hill_flv;
+        fprintf(f, "      hill_flv: {max_isometric_force: %.17g, optimal_fiber_length: %.17g, "
+                   "tendon_slack_length: %.17g, pennation_deg: %.17g, max_contraction_velocity: %.17g, "
+                   "activation_time_constant: %.17g, deactivation_time_constant: %.17g, min_activation: %.17g}\n",
+                hp->max_isometric_force, hp->optimal_fiber_length, hp->tendon_slack_length,
+                RAD2DEG(hp->pennation_angle), hp->max_contraction_velocity, hp->tau_act, hp->tau_deact,
+                hp->min_activation);
+        fprintf(f, "      color: ");
+        wvec(f, d->color, 3, 1);
+        fputc('\n', f);
+    }
     const ExperimentDef *x = &m->experiment;
-    fprintf(f, "\nexperiment:\n  duration: %.17g\n  timestep: %.17g\n  gravity: ", x->duration, x->timestep);
+    fprintf(f, "experiment:\n  duration: %.17g\n  timestep: %.17g\n  gravity: ", x->duration, x->timestep);
     wvec(f, x->gravity, 3, 1);
     fprintf(f, "\n  initial:\n    flexion_deg: %.17g\n    pronation_deg: %.17g\n", RAD2DEG(x->initial_flexion), RAD2DEG(x->initial_pronation));
     fprintf(f, "    flexion_velocity_deg_s: %.17g\n    pronation_velocity_deg_s: %.17g\n",
@@ -1203,7 +1259,38 @@ int scene_write_resolved(const ElbowModel *m, FILE *f) {
             fputc('\n', f);
         }
     }
+    if (m->nstimuli) fprintf(f, "  stimuli:\n");
+    for (int i = 0; i < m->nstimuli; i++) {
+        const StimulusDef *st = &m->stimuli[i];
+        fprintf(f, "    %s:\n      neuron: %s\n      profile: %s\n      start: %.17g\n", st->name,
+                m->neurons[st->neuron].name, profiles[st->profile], st->start);
+        if (isfinite(st->end)) fprintf(f, "      end: %.17g\n", st->end);
+        if (st->profile == LOAD_RAMP) fprintf(f, "      ramp_time: %.17g\n", st->ramp_time);
+        if (st->profile == LOAD_TABLE) {
+            fprintf(f, "      table:\n");
+            for (int r = 0; r < st->ntable; r++) fprintf(f, "        - [%.17g, %.17g]\n", st->table[2 * r], st->table[2 * r + 1]);
+        } else {
+            fprintf(f, "      amplitude_nA: %.17g\n", st->amplitude);
+        }
+    }
     fprintf(f, "output:\n  root: \"%s\"\n  name: \"%s\"\n  record_every: %d\n", m->output.root, m->output.name,
             m->output.record_every);
+    static const char *const views[] = {"front", "side", "top", "follow", "custom"};
+    const RenderDef *r = &m->render;
+    fprintf(f, "render:\n  enabled: %s\n  width: %d\n  height: %d\n  fps: %.17g\n  view: %s\n",
+            r->enabled ? "true" : "false", r->width, r->height, r->fps, views[r->view]);
+    fprintf(f, "  camera: {eye: ");
+    wvec(f, r->eye, 3, 1);
+    fprintf(f, ", target: ");
+    wvec(f, r->target, 3, 1);
+    fprintf(f, ", up: ");
+    wvec(f, r->up, 3, 1);
+    fprintf(f, "}\n  fov_deg: %.17g\n  distance: %.17g\n  background: ", r->fov_deg, r->distance);
+    wvec(f, r->background, 3, 1);
+    fprintf(f, "\n  draw: {muscles: %s, loads: %s, axes: %s, grid: %s, overlay: %s}\n",
+            r->draw_muscles ? "true" : "false", r->draw_loads ? "true" : "false", r->draw_axes ? "true" : "false",
+            r->draw_grid ? "true" : "false", r->draw_overlay ? "true" : "false");
+    fprintf(f, "  muscle_width_by_force: %s\n  video: %s\n", r->muscle_width_by_force ? "true" : "false",
+            r->video ? "true" : "false");
     return ferror(f) ? -1 : 0;
 }

@@ -81,8 +81,9 @@ static void diag_message(struct fy_parser *fyp, const char *name, ElbowError *er
     void *iter = NULL;
     struct fy_diag_error *de = diag ? fy_diag_errors_iterate(diag, &iter) : NULL;
     if (de)
-        elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: YAML syntax error: %s", name, de->line + 1,
-                   de->column + 1, de->msg ? de->msg : "invalid YAML");
+        /* fy_diag_error positions are 1-based already (fy_mark's are 0-based) */
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: YAML syntax error: %s", name, de->line,
+                   de->column, de->msg ? de->msg : "invalid YAML");
     else
         elbow_fail(err, ELBOW_EXIT_SCENE, "%s: YAML syntax error", name);
     if (diag) fy_diag_unref(diag);
@@ -219,11 +220,26 @@ static SNode *parse_with(struct fy_parser *fyp, const char *name, ElbowError *er
     return root;
 }
 
+/* a parser whose diagnostics are collected (for our message), never printed */
+static void diag_silent(struct fy_diag *diag, void *user, const char *buf, size_t len) {
+    (void)diag; (void)user; (void)buf; (void)len;
+}
+
 static struct fy_parser *parser_new(void) {
+    struct fy_diag_cfg dcfg;
+    fy_diag_cfg_default(&dcfg);
+    dcfg.fp = NULL;
+    dcfg.output_fn = diag_silent;
+    dcfg.colorize = false;
+    struct fy_diag *diag = fy_diag_create(&dcfg);
+    if (diag) fy_diag_set_collect_errors(diag, true);
     struct fy_parse_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
     cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
-    return fy_parser_create(&cfg);
+    cfg.diag = diag;
+    struct fy_parser *p = fy_parser_create(&cfg);
+    if (diag) fy_diag_unref(diag); /* the parser holds its own reference */
+    return p;
 }
 
 SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err) {
@@ -260,6 +276,22 @@ static SNode *load_file_raw(const char *path, ElbowError *err) {
 
 /* ----------------------------------------------------------------------- merging --- */
 
+static int is_null(const SNode *n) {
+    return n->kind == SN_SCALAR && !n->quoted && (!strcmp(n->text, "null") || !strcmp(n->text, "~"));
+}
+
+/* removes child c from map (and frees it) */
+static void remove_child(SNode *map, SNode *c) {
+    for (SNode **p = &map->child; *p; p = &(*p)->next) {
+        if (*p == c) {
+            *p = c->next;
+            c->next = NULL;
+            stree_free(c);
+            return;
+        }
+    }
+}
+
 void stree_merge(SNode *dst, SNode *src) {
     if (!dst || !src) return;
     if (dst->kind != SN_MAP || src->kind != SN_MAP) {
@@ -286,7 +318,11 @@ void stree_merge(SNode *dst, SNode *src) {
         SNode *next = c->next;
         c->next = NULL;
         SNode *d = stree_get(dst, c->key);
-        if (d) {
+        if (d && is_null(c)) {
+            /* an override of null removes the key (e.g. explicit mass -> density) */
+            remove_child(dst, d);
+            stree_free(c);
+        } else if (d) {
             d->key_line = c->key_line;
             d->key_col = c->key_col;
             stree_merge(d, c);
@@ -451,8 +487,14 @@ int stree_set(SNode *root, const char *assignment, ElbowError *err) {
             val->key = key;
             val->key_line = 1;
             val->key_col = (int)(p - assignment) + 7;
-            if (next) stree_merge(next, val);
-            else append_child(cur, val);
+            if (next && is_null(val)) {
+                remove_child(cur, next);
+                stree_free(val);
+            } else if (next) {
+                stree_merge(next, val);
+            } else {
+                append_child(cur, val);
+            }
             return 0;
         }
         if (!next) {

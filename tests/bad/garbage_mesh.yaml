@@ -1,0 +1,5 @@
+# expect: 4 garbage.stl
+include: ../scenes/bare_model.yaml
+model:
+  bodies:
+    probe: {mesh: ../meshes/garbage.stl, density: 1100}

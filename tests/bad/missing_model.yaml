@@ -1,0 +1,3 @@
+# expect: 3 missing_model.yaml:2:1: model: missing required key
+experiment:
+  duration: 1

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Every broken scene in tests/bad/ must fail with the exit code and message fragment its
+# first line states ("# expect: <code> <fragment>"), and must leave no run folder behind.
+# Also: command-line mistakes, and an existing run folder without --force.
+set -u
+elbowsim="$1"
+cd "$(dirname "$0")"
+root=$(mktemp -d /tmp/elbow_bad.XXXXXX)
+trap 'rm -rf "$root"' EXIT
+fail=0; n=0
+check() { # name expected_code fragment -- command...
+  local name="$1" code="$2" frag="$3"; shift 3
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  n=$((n + 1))
+  if [ "$rc" != "$code" ]; then
+    echo "FAIL $name: exit code $rc, expected $code; stderr: $err"; fail=$((fail + 1)); return
+  fi
+  if [ -n "$frag" ] && [[ "$err" != *"$frag"* ]]; then
+    echo "FAIL $name: message lacks '$frag'; got: $err"; fail=$((fail + 1)); return
+  fi
+  if [ -n "$(ls -A "$root")" ]; then
+    echo "FAIL $name: left output behind: $(ls -A "$root")"; fail=$((fail + 1)); rm -rf "${root:?}"/*; return
+  fi
+  echo "ok   $name: $err" | cut -c1-160
+}
+for f in bad/*.yaml; do
+  first=$(head -n1 "$f")
+  code=$(echo "$first" | sed -n 's/^# expect: \([0-9]*\).*/\1/p')
+  frag=$(echo "$first" | sed -n 's/^# expect: [0-9]* \(.*\)$/\1/p')
+  [ "$code" = "0" ] && continue
+  check "$f" "$code" "$frag" "$elbowsim" run "$f" --set "output.root=$root"
+done
+# command line
+check "no scene" 2 "needs a scene file" "$elbowsim" run
+check "unknown option" 2 "unknown option '--frobnicate'" "$elbowsim" run scenes/bare_model.yaml --frobnicate
+check "bad --set" 2 "expected key.path=value" "$elbowsim" run scenes/bare_model.yaml --set nonsense
+check "--set unknown key" 3 "--set experiment.duratoin=2:1:18: experiment.duratoin: unknown key 'duratoin' (did you mean 'duration'?)" \
+  "$elbowsim" run scenes/bare_model.yaml --set experiment.duratoin=2 --set "output.root=$root"
+check "--set bad value" 3 "experiment.duration: expected a number" \
+  "$elbowsim" run scenes/bare_model.yaml --set experiment.duration=abc --set "output.root=$root"
+check "missing scene file" 3 "no_such.yaml: cannot open scene file" "$elbowsim" run no_such.yaml
+check "output name with a slash" 3 "output.name: expected a folder name" \
+  "$elbowsim" run scenes/bare_model.yaml --set "output.name=../escape" --set "output.root=$root"
+# an existing run folder is not overwritten without --force
+"$elbowsim" run scenes/bare_model.yaml --quiet --set experiment.duration=0.01 --set "output.root=$root" || { echo "FAIL first run"; fail=$((fail+1)); }
+n=$((n + 1))
+err=$("$elbowsim" run scenes/bare_model.yaml --quiet --set experiment.duration=0.01 --set "output.root=$root" 2>&1); rc=$?
+if [ "$rc" != 7 ] || [[ "$err" != *"pass --force"* ]]; then echo "FAIL existing folder: rc $rc: $err"; fail=$((fail+1)); else echo "ok   existing folder refused: $err" | cut -c1-160; fi
+"$elbowsim" run scenes/bare_model.yaml --quiet --force --set experiment.duration=0.01 --set "output.root=$root" || { echo "FAIL --force"; fail=$((fail+1)); }
+[ -f "$root/bare_model/metadata.yaml" ] && grep -q "status: complete" "$root/bare_model/metadata.yaml" || { echo "FAIL --force did not leave a complete run"; fail=$((fail+1)); }
+# an unwritable output root
+n=$((n + 1))
+err=$("$elbowsim" run scenes/bare_model.yaml --quiet --set experiment.duration=0.01 --set "output.root=/proc/elbow_no" 2>&1); rc=$?
+if [ "$rc" != 7 ]; then echo "FAIL unwritable root: rc $rc: $err"; fail=$((fail+1)); else echo "ok   unwritable root: $err" | cut -c1-160; fi
+echo "$((n - fail))/$n passed"
+[ "$fail" -eq 0 ]

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# End-to-end checks of `elbowsim run` as a user runs it: determinism of the output bytes,
+# the resolved scene reproducing the run, interruption by a signal, a numerical fault.
+set -u
+elbowsim="$1"
+cd "$(dirname "$0")/.."
+root=$(mktemp -d /tmp/elbow_cli.XXXXXX)
+trap 'rm -rf "$root"' EXIT
+fail=0; n=0
+ok() { n=$((n + 1)); echo "ok   $1"; }
+bad() { n=$((n + 1)); fail=$((fail + 1)); echo "FAIL $1"; }
+run() { "$elbowsim" run "$@" --quiet --set "output.root=$root"; }
+
+# 1. the same scene twice gives byte-identical outputs
+run scenes/biceps_impulse.yaml --set experiment.duration=2 --set output.name=a --set output.record_every=1
+run scenes/biceps_impulse.yaml --set experiment.duration=2 --set output.name=b --set output.record_every=1
+if cmp -s "$root/a/timeseries.csv" "$root/b/timeseries.csv" && [ "$(wc -l < "$root/a/timeseries.csv")" -eq 2002 ]; then
+  ok "determinism: identical timeseries.csv ($(wc -c < "$root/a/timeseries.csv") bytes, 2001 rows)"
+else bad "determinism: outputs differ or wrong row count"; fi
+if grep -qiE "nan|inf" "$root/a/timeseries.csv"; then bad "NaN or inf in the output"; else ok "no NaN or inf in the output"; fi
+
+# 2. the resolved scene reproduces the run exactly
+run "$root/a/scene.resolved.yaml" --set output.name=c
+if cmp -s "$root/a/timeseries.csv" "$root/c/timeseries.csv"; then ok "resolved scene reproduces the run"; else bad "resolved scene gives a different run"; fi
+grep -q "^status: complete" "$root/a/metadata.yaml" && ok "metadata says complete" || bad "metadata status"
+
+# 3. SIGINT mid-run: output flushed, marked interrupted, no folder that looks complete
+"$elbowsim" run scenes/biceps_impulse.yaml --quiet --set "output.root=$root" --set output.name=long \
+  --set experiment.duration=100000 --set experiment.timestep=0.0001 &
+pid=$!
+sleep 1.5
+kill -INT "$pid"
+wait "$pid"; rc=$?
+if [ "$rc" = 130 ] && [ -d "$root/long.interrupted" ] && [ ! -e "$root/long" ] &&
+   grep -q "^status: interrupted" "$root/long.interrupted/metadata.yaml" &&
+   [ "$(wc -l < "$root/long.interrupted/timeseries.csv")" -gt 10 ] && ! ls -a "$root" | grep -q tmp; then
+  ok "SIGINT: exit 130, $(wc -l < "$root/long.interrupted/timeseries.csv") rows kept in long.interrupted/"
+else bad "SIGINT: rc $rc; $(ls -a "$root")"; fi
+"$elbowsim" run scenes/biceps_impulse.yaml --quiet --set "output.root=$root" --set output.name=term \
+  --set experiment.duration=100000 --set experiment.timestep=0.0001 &
+pid=$!
+sleep 1
+kill -TERM "$pid"
+wait "$pid"; rc=$?
+if [ "$rc" = 130 ] && grep -q "^status: interrupted" "$root/term.interrupted/metadata.yaml"; then ok "SIGTERM: marked interrupted"; else bad "SIGTERM: rc $rc"; fi
+
+# 4. a numerical fault: stopped the step it happens, with when/what/why, output kept and marked failed
+err=$("$elbowsim" run tests/scenes/bare_model.yaml --quiet --set "output.root=$root" --set output.name=boom \
+  --set experiment.timestep=0.01 --set experiment.loads.kick.body=hand --set 'experiment.loads.kick.point=[0,-0.33,0]' \
+  --set 'experiment.loads.kick.force=[90000,90000,90000]' 2>&1); rc=$?
+if [ "$rc" = 6 ] && [[ "$err" == *"t = "* ]] && [[ "$err" == *"Likely cause"* ]] && [ -d "$root/boom.failed" ] &&
+   [ ! -e "$root/boom" ] && grep -q "^status: failed" "$root/boom.failed/metadata.yaml"; then
+  ok "fault: exit 6, boom.failed/ kept: $(echo "$err" | head -1 | cut -c1-150)"
+else bad "fault: rc $rc: $err"; fi
+
+echo "$((n - fail))/$n passed"
+[ "$fail" -eq 0 ]
