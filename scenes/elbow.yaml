@@ -83,7 +83,10 @@ model:
       path:
         - {body: humerus, point: [0.013, 0.300, 0.012]}
         - {body: humerus, point: [0.017, 0.115, 0.006]}
-        - {body: radius, point: [0.006, -0.040, 0.008]}
+        - {body: radius, point: [0.0098, -0.040, 0.0073]}
+      wrap:                     # the tendon winds round the radial neck as the forearm pronates
+        - {body: radius, center: [0.0, -0.040, 0.0092], axis: [0.0, 0.228, 0.016], radius: 0.007,
+           after_point: 1, side: 1}
     biceps_ulna:                # short head: coracoid region -> bicipital aponeurosis on the ulna
       neuron: biceps_ulna_mn
       path:
