@@ -1,0 +1,79 @@
+/* render: offscreen OSMesa renderer of a (const model, const state) pair, PNG frames and an
+ * optional ffmpeg video (STYLE.md 14: the renderer reads the model and the state and never
+ * changes them; it is the only module that includes GL/OSMesa headers).
+ *
+ * What a frame shows (RenderDef switches): the bones as lit, smooth-shaded meshes in their
+ * BodyDef colour; muscles as tubes along their path, coloured by activation from blue
+ * (0, relaxed) to red (1, fully active) like OpenSim, thicker with tension when
+ * muscle_width_by_force; external loads as green arrows at their application point along the
+ * force (1 cm per N, at most 25 cm); optionally the flexion axis (through the trochlea,
+ * orange) and the pronation axis (capitulum -> DRUJ, purple), a ground grid below the arm,
+ * and a text overlay "t=1.234 s  flex 90.0 deg  pro 0.0 deg" in the top-left corner.
+ *
+ * Cameras (world frame: x anterior, y up, z lateral). Named views look at the centre of the
+ * arm's world bounding box over its whole range of motion (flexion and pronation limits, from
+ * the meshes; without meshes 5 cm below the trochlea), from r->distance: VIEW_SIDE from
+ * lateral (+z, up +y), VIEW_FRONT from anterior (+x, up +y), VIEW_TOP from above (+y, up +x);
+ * VIEW_FOLLOW looks from lateral at the midpoint of trochlea and DRUJ, so the forearm stays
+ * centred; VIEW_CUSTOM uses r->eye, r->target, r->up. Vertical field of view r->fov_deg.
+ * render_fit_distance() gives the distance at which a named view shows all of that box;
+ * r->distance = 0 uses it.
+ *
+ * Determinism: the same model, state and RenderDef give byte-identical pixels and PNG files
+ * (llvmpipe rasterises deterministically; the PNG carries no time stamp).
+ *
+ * Lifetimes: the Renderer copies the RenderDef and compiles the meshes into display lists at
+ * render_create; the model must stay alive (and its meshes unchanged) until render_destroy.
+ * Several renderers may exist at once; each draw makes its own context current. */
+#ifndef ELBOW_RENDER_H
+#define ELBOW_RENDER_H
+
+#include "errors.h"
+#include "model.h"
+#include "sim.h"
+
+typedef struct Renderer Renderer;
+
+/* creates an OSMesa context of r->width x r->height (RGBA, 24-bit depth) and compiles the
+ * meshes once; NULL + message: ELBOW_EXIT_SCENE for a bad RenderDef (render_check_def),
+ * ELBOW_EXIT_RENDER if the GL context cannot be made or glGetString(GL_RENDERER) is NULL */
+Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err);
+/* draws the current state; pixels stay in the renderer; 0 or ELBOW_EXIT_RENDER */
+int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError *err);
+/* RGBA pixels of the last frame, top row first, width*height*4 bytes (alpha 255) */
+const unsigned char *render_pixels(const Renderer *rd);
+/* frame size [px] */
+int render_width(const Renderer *rd);
+int render_height(const Renderer *rd);
+/* writes the last frame as an 8-bit RGB PNG (libpng), deterministic bytes;
+ * 0 or ELBOW_EXIT_RENDER with the path and reason (unwritable path, disk full) */
+int render_write_png(const Renderer *rd, const char *path, ElbowError *err);
+/* projects a world point [m] with the camera of the last frame (before the first frame: the
+ * camera of the model's initial humerus placement) to pixel coordinates (x right, y down,
+ * pixel (i, j) covers [i, i+1) x [j, j+1)); returns 0 if the point is behind the camera */
+int render_project(const Renderer *rd, const double world[3], double *px, double *py);
+void render_destroy(Renderer *rd);
+/* the world point [m] the named views aim at (see the camera notes above) */
+void render_view_target(const Renderer *rd, double target[3]);
+/* camera distance [m] at which r's named view (width, height, fov_deg, view) shows the arm's
+ * whole range of motion with a 5% margin; e.g. about 1.2 m for the shipped meshes seen from
+ * the side at 35 deg; VIEW_FOLLOW allows for the moving centre; VIEW_CUSTOM: as VIEW_SIDE */
+double render_fit_distance(const ElbowModel *m, const RenderDef *r);
+
+/* if ffmpeg is on PATH, assembles <frames_dir>/frame_%06d.png (numbering from the lowest
+ * index present) at fps into out_mp4 (libx264, yuv420p, odd sizes padded to even, existing
+ * file replaced); returns 0 on success, 1 with a clear message in err (code ELBOW_EXIT_RENDER)
+ * if ffmpeg is missing (the caller keeps the PNGs), ELBOW_EXIT_RENDER on any other failure
+ * (no frames, ffmpeg failed: its last error lines are in the message) */
+int render_assemble_video(const char *frames_dir, double fps, const char *out_mp4, ElbowError *err);
+
+/* validates a RenderDef: width/height 16..8192, fps in (0, 1000], fov_deg in (1, 170),
+ * distance in (0, 1000] m or 0 (= render_fit_distance), a known view; for VIEW_CUSTOM
+ * finite eye/target/up, eye != target and up not parallel to the view direction;
+ * background colour in [0, 1]. Returns 0 or
+ * ELBOW_EXIT_SCENE with a message naming the key: render.width, render.height, render.fps,
+ * render.camera.view, render.camera.fov_deg, render.camera.distance, render.camera.eye,
+ * render.camera.target, render.camera.up, render.background */
+int render_check_def(const RenderDef *r, ElbowError *err);
+
+#endif

@@ -1,0 +1,802 @@
+/* Renderer tests: what lands on which pixel, determinism, PNG files, video, RenderDef checks.
+ *
+ * The model mimics tests/scenes/bare_model.yaml with small closed meshes written to a temp
+ * folder: a humerus cylinder above the trochlea, ulna and radius cylinders down to the DRUJ
+ * and a flat hand below. Seen from the side camera (eye on +z, the lateral side):
+ *
+ *        +---------------------+   image; x anterior -> right, y up -> up
+ *        |          H          |   H humerus (orange)
+ *        |          H          |
+ *        |          T----F F F |   T trochlea; flexion 90: forearm F anterior (right)
+ *        |          F          |
+ *        |          F          |   flexion 0: forearm F hangs down (green)
+ *        +---------------------+
+ */
+#include <png.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "render.h"
+#include "run.h"
+#include "sim.h"
+#include "test.h"
+#include "vec3.h"
+
+static const double HUMERUS_COLOR[3] = {0.85, 0.55, 0.25};
+static const double FOREARM_COLOR[3] = {0.25, 0.65, 0.30};
+
+static char g_dir[64];
+static ElbowModel g_model;
+static int g_ready; /* 1 = model loaded, -1 = failed */
+
+/* closed cylinder A -> B of n sides with radii ru, rv across (u, v, w right-handed),
+ * counter-clockwise seen from outside; returns 0 on success */
+static int write_cylinder(const char *name, const double a[3], const double b[3], double ru, double rv, int n) {
+    char path[128];
+    snprintf(path, sizeof path, "%s/%s", g_dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f) return 1;
+    double w[3], u[3], v[3], ax[3] = {1, 0, 0};
+    v3_sub(w, b, a);
+    v3_normalize(w);
+    if (fabs(w[0]) > 0.9) v3_set(ax, 0, 1, 0);
+    v3_cross(u, ax, w);
+    v3_normalize(u);
+    v3_cross(v, w, u);
+    for (int e = 0; e < 2; e++)
+        for (int i = 0; i < n; i++) {
+            double t = 2.0 * ELBOW_PI * i / n, p[3];
+            v3_copy(p, e ? b : a);
+            v3_madd(p, p, u, ru * cos(t));
+            v3_madd(p, p, v, rv * sin(t));
+            fprintf(f, "v %.9f %.9f %.9f\n", p[0], p[1], p[2]);
+        }
+    fprintf(f, "v %.9f %.9f %.9f\nv %.9f %.9f %.9f\n", a[0], a[1], a[2], b[0], b[1], b[2]);
+    int cb = 2 * n + 1, ct = 2 * n + 2; /* 1-based cap centres */
+    for (int i = 0; i < n; i++) {
+        int b0 = 1 + i, b1 = 1 + (i + 1) % n, t0 = b0 + n, t1 = b1 + n;
+        fprintf(f, "f %d %d %d\nf %d %d %d\n", b0, b1, t1, b0, t1, t0);
+        fprintf(f, "f %d %d %d\nf %d %d %d\n", ct, t0, t1, cb, b1, b0);
+    }
+    return fclose(f) != 0;
+}
+
+static void cleanup(void) {
+    static const char *const files[] = {"humerus.obj", "ulna.obj", "radius.obj", "hand.obj", "scene.yaml",
+                                        "a.png", "b.png", "video.mp4", "frames/frame_000000.png",
+                                        "frames/frame_000001.png", "frames/frame_000002.png", "frames"};
+    char p[160];
+    if (!g_dir[0]) return;
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(p, sizeof p, "%s/%s", g_dir, files[i]);
+        remove(p);
+    }
+    rmdir(g_dir);
+}
+
+/* loads the meshed test model once */
+static int setup(void) {
+    if (g_ready) return g_ready > 0 ? 0 : 1;
+    g_ready = -1;
+    snprintf(g_dir, sizeof g_dir, "/tmp/elbow_test_render_XXXXXX");
+    if (!mkdtemp(g_dir)) return 1;
+    atexit(cleanup);
+    const double h0[3] = {0, 0.02, 0}, h1[3] = {0, 0.28, 0};
+    const double u0[3] = {0, -0.012, -0.010}, u1[3] = {0, -0.228, -0.004};
+    const double r0[3] = {0, -0.012, 0.012}, r1[3] = {0, -0.228, 0.012};
+    const double k0[3] = {0, -0.235, 0.004}, k1[3] = {0, -0.33, 0.004};
+    if (write_cylinder("humerus.obj", h0, h1, 0.018, 0.018, 32) || write_cylinder("ulna.obj", u0, u1, 0.011, 0.011, 24) ||
+        write_cylinder("radius.obj", r0, r1, 0.010, 0.010, 24) || write_cylinder("hand.obj", k0, k1, 0.012, 0.035, 16))
+        return 1;
+    char path[128];
+    snprintf(path, sizeof path, "%s/scene.yaml", g_dir);
+    FILE *f = fopen(path, "w");
+    if (!f) return 1;
+    fprintf(f,
+            "model:\n"
+            "  bodies:\n"
+            "    humerus: {mesh: humerus.obj, density: 1800, color: [%g, %g, %g]}\n"
+            "    ulna:    {mesh: ulna.obj, density: 1800, color: [%g, %g, %g]}\n"
+            "    radius:  {mesh: radius.obj, density: 1800, color: [%g, %g, %g]}\n"
+            "    hand:    {mesh: hand.obj, density: 1100, weld_to: radius, color: [%g, %g, %g]}\n"
+            "  elbow:\n"
+            "    humerus: humerus\n    ulna: ulna\n    radius: radius\n"
+            "    trochlea: [0, 0, -0.010]\n    capitulum: [0, 0, 0.012]\n    druj: [0, -0.228, -0.004]\n"
+            "    mesh_pronation_deg: -90\n"
+            "experiment:\n  duration: 1\n  initial: {flexion_deg: 0, pronation_deg: 0}\n",
+            HUMERUS_COLOR[0], HUMERUS_COLOR[1], HUMERUS_COLOR[2], FOREARM_COLOR[0], FOREARM_COLOR[1],
+            FOREARM_COLOR[2], FOREARM_COLOR[0], FOREARM_COLOR[1], FOREARM_COLOR[2], FOREARM_COLOR[0],
+            FOREARM_COLOR[1], FOREARM_COLOR[2]);
+    if (fclose(f)) return 1;
+    ElbowError err = {0};
+    if (run_load_model(path, NULL, 0, &g_model, &err)) {
+        fprintf(stderr, "setup: %s\n", err.msg);
+        return 1;
+    }
+    g_ready = 1;
+    return 0;
+}
+
+/* the RenderDef defaults model_init will fill, overlay off so that pixels compare cleanly */
+static RenderDef test_def(void) {
+    RenderDef r;
+    memset(&r, 0, sizeof r);
+    r.width = 640;
+    r.height = 480;
+    r.fps = 30;
+    r.view = VIEW_SIDE;
+    r.distance = 0.9;
+    r.fov_deg = 35;
+    v3_set(r.background, 1, 1, 1);
+    r.draw_muscles = 1;
+    r.draw_loads = 1;
+    return r;
+}
+
+static const unsigned char *pixel(const Renderer *rd, int x, int y) {
+    return render_pixels(rd) + ((size_t)y * (size_t)render_width(rd) + (size_t)x) * 4;
+}
+
+/* the pixel a world point lands on; 0 if off screen */
+static int pixel_of(const Renderer *rd, const double w[3], int *x, int *y) {
+    double px, py;
+    if (!render_project(rd, w, &px, &py)) return 0;
+    *x = (int)floor(px);
+    *y = (int)floor(py);
+    return *x >= 0 && *y >= 0 && *x < render_width(rd) && *y < render_height(rd);
+}
+
+static int is_background(const unsigned char *p) { return p[0] == 255 && p[1] == 255 && p[2] == 255 && p[3] == 255; }
+
+/* shaded version of colour c: clearly darker than the white background and the same hue
+ * (direction of the RGB vector within a few degrees) */
+static int is_shade_of(const unsigned char *p, const double c[3]) {
+    double q[3] = {p[0], p[1], p[2]}, cc[3] = {c[0], c[1], c[2]};
+    if (p[0] > 235 && p[1] > 235 && p[2] > 235) return 0;
+    double cosang = v3_dot(q, cc) / (v3_norm(q) * v3_norm(cc));
+    return cosang > 0.985;
+}
+
+static SimState *make_state(double flexion_deg, double pronation_deg) {
+    ElbowError err = {0};
+    SimState *s = sim_create(&g_model, &err);
+    if (!s) {
+        fprintf(stderr, "sim_create: %s\n", err.msg);
+        return NULL;
+    }
+    sim_set_coordinates(s, DEG2RAD(flexion_deg), DEG2RAD(pronation_deg), 0, 0);
+    return s;
+}
+
+static void world_of(const SimState *s, int body, double x, double y, double z, double out[3]) {
+    double p[3] = {x, y, z};
+    sim_point_world(s, body, p, out);
+}
+
+/* extended arm: humerus and forearm where they project, background in the corners */
+static int test_known_pose_pixels(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    Renderer *rd = render_create(&g_model, &def, &err);
+    if (!rd) fprintf(stderr, "%s\n", err.msg);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(0, 0);
+    ENSURE(s != NULL);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    const ElbowDef *d = &g_model.elbow;
+    double w[3];
+    int x, y;
+    /* humerus shaft at three heights */
+    for (int k = 0; k < 3; k++) {
+        world_of(s, d->humerus, 0, 0.06 + 0.08 * k, 0, w);
+        ENSURE(pixel_of(rd, w, &x, &y));
+        ENSURE(is_shade_of(pixel(rd, x, y), HUMERUS_COLOR));
+    }
+    /* forearm: ulna and radius, and the hand welded to the radius */
+    world_of(s, d->ulna, 0, -0.12, -0.007, w);
+    ENSURE(pixel_of(rd, w, &x, &y));
+    ENSURE(is_shade_of(pixel(rd, x, y), FOREARM_COLOR));
+    world_of(s, d->radius, 0, -0.06, 0.012, w);
+    ENSURE(pixel_of(rd, w, &x, &y));
+    ENSURE(is_shade_of(pixel(rd, x, y), FOREARM_COLOR));
+    world_of(s, d->radius, 0, -0.29, 0.004, w);
+    ENSURE(pixel_of(rd, w, &x, &y));
+    ENSURE(is_shade_of(pixel(rd, x, y), FOREARM_COLOR));
+    /* lit and shaded: the humerus cylinder is brighter facing the key light than at its rim */
+    /* background: corners and beside the arm */
+    int W = render_width(rd), H = render_height(rd);
+    ENSURE(is_background(pixel(rd, 0, 0)) && is_background(pixel(rd, W - 1, 0)));
+    ENSURE(is_background(pixel(rd, 0, H - 1)) && is_background(pixel(rd, W - 1, H - 1)));
+    world_of(s, d->humerus, 0.10, 0.10, 0, w);
+    ENSURE(pixel_of(rd, w, &x, &y));
+    ENSURE(is_background(pixel(rd, x, y)));
+    /* smooth shading: across the humerus the shade varies (not one flat colour) */
+    world_of(s, d->humerus, 0, 0.15, 0, w);
+    ENSURE(pixel_of(rd, w, &x, &y));
+    int lo = 255, hi = 0;
+    for (int dx = -30; dx <= 30; dx++) {
+        const unsigned char *p = pixel(rd, x + dx, y);
+        if (is_background(p)) continue;
+        lo = p[0] < lo ? p[0] : lo;
+        hi = p[0] > hi ? p[0] : hi;
+    }
+    ENSURE(hi - lo > 20);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+/* flexing moves the forearm's pixels and leaves every humerus pixel alone */
+static int test_flexion_moves_forearm_only(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    int W = render_width(rd), H = render_height(rd);
+    unsigned char *ext = malloc((size_t)W * H * 4);
+    ENSURE(ext != NULL);
+    SimState *s = make_state(0, 0);
+    ENSURE(s != NULL);
+    const ElbowDef *d = &g_model.elbow;
+    double fw_ext[3], elbow_top[3];
+    world_of(s, d->ulna, 0, -0.12, -0.007, fw_ext);
+    world_of(s, d->humerus, 0, 0.04, 0, elbow_top);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    memcpy(ext, render_pixels(rd), (size_t)W * H * 4);
+    int xe, ye, xt, yt;
+    ENSURE(pixel_of(rd, fw_ext, &xe, &ye));
+    ENSURE(pixel_of(rd, elbow_top, &xt, &yt));
+    ENSURE(is_shade_of(ext + ((size_t)ye * W + xe) * 4, FOREARM_COLOR));
+
+    sim_set_coordinates(s, DEG2RAD(90), 0, 0, 0);
+    ENSURE_NEAR(s->flexion, DEG2RAD(90), 1e-9);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    /* the old forearm pixel is background now; the forearm is anterior (right) */
+    ENSURE(is_background(pixel(rd, xe, ye)));
+    double fw_flex[3];
+    int xf, yf;
+    world_of(s, d->ulna, 0, -0.12, -0.007, fw_flex);
+    ENSURE(fw_flex[0] > 0.1);
+    ENSURE(pixel_of(rd, fw_flex, &xf, &yf));
+    ENSURE(xf > xe + 50);
+    ENSURE(is_shade_of(pixel(rd, xf, yf), FOREARM_COLOR));
+    ENSURE(!is_shade_of(ext + ((size_t)yf * W + xf) * 4, FOREARM_COLOR));
+    /* the humerus, everything above the elbow, is byte-identical */
+    size_t changed_above = 0, changed_below = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            int diff = memcmp(ext + ((size_t)y * W + x) * 4, pixel(rd, x, y), 4) != 0;
+            if (y < yt) changed_above += (size_t)diff;
+            else changed_below += (size_t)diff;
+        }
+    ENSURE(changed_above == 0);
+    ENSURE(changed_below > 1000);
+    free(ext);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+/* a fake muscle: two points in front of the humerus, the state filled by hand.
+ * Returns the state's own muscle array so that it can be put back before sim_destroy. */
+static MuscleState *fake_muscle(SimState *s, MuscleDef *md, MuscleState *ms, double activation, double tension) {
+    const ElbowDef *d = &g_model.elbow;
+    memset(md, 0, sizeof *md);
+    snprintf(md->name, sizeof md->name, "fake");
+    md->law = MUSCLE_LINEAR_HILL;
+    md->linear_hill.max_tension = 100.0;
+    md->npoints = 2;
+    md->neuron = -1;
+    const double p[2][3] = {{0.03, 0.22, 0.03}, {0.03, 0.06, 0.03}};
+    memset(ms, 0, sizeof *ms);
+    ms->nactive = 2;
+    for (int k = 0; k < 2; k++) {
+        md->points[k].body = d->humerus;
+        v3_copy(md->points[k].point, p[k]);
+        ms->point_body[k] = d->humerus;
+        v3_copy(ms->point_ref[k], p[k]);
+        sim_point_world(s, d->humerus, p[k], ms->point_world[k]);
+    }
+    ms->activation = activation;
+    ms->tension = tension;
+    MuscleState *own = s->muscle;
+    g_model.nmuscles = 1;
+    g_model.muscles = md;
+    s->muscle = ms;
+    return own;
+}
+
+static void unfake_muscle(SimState *s, MuscleState *own) {
+    g_model.nmuscles = 0;
+    g_model.muscles = NULL;
+    s->muscle = own;
+}
+
+/* counts the pixels of row y that are not background, around column x */
+static int row_width(const Renderer *rd, int x, int y, int half) {
+    int n = 0;
+    for (int dx = -half; dx <= half; dx++)
+        if (x + dx >= 0 && x + dx < render_width(rd) && !is_shade_of(pixel(rd, x + dx, y), HUMERUS_COLOR) &&
+            !is_background(pixel(rd, x + dx, y)))
+            n++;
+    return n;
+}
+
+/* activation 1 is drawn red, 0 blue; with muscle_width_by_force the tube thickens with tension */
+static int test_muscle_activation_colour(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(0, 0);
+    ENSURE(s != NULL);
+    MuscleDef md;
+    MuscleState ms;
+    MuscleState *own = fake_muscle(s, &md, &ms, 1.0, 0.0);
+    double mid[3];
+    int x, y;
+    world_of(s, g_model.elbow.humerus, 0.03, 0.14, 0.03, mid);
+    int rc = render_draw(rd, &g_model, s, &err);
+    const unsigned char *p = pixel(rd, 0, 0);
+    int on = pixel_of(rd, mid, &x, &y);
+    if (on) p = pixel(rd, x, y);
+    int red = on && p[0] > 120 && p[0] > 3 * p[1] && p[0] > 3 * p[2];
+    if (!red) fprintf(stderr, "  active muscle pixel %d %d %d\n", p[0], p[1], p[2]);
+    ms.activation = 0.0;
+    int rc2 = render_draw(rd, &g_model, s, &err);
+    p = pixel(rd, x, y);
+    int blue = p[2] > 120 && p[2] > 2 * p[0] && p[2] > 2 * p[1];
+    if (!blue) fprintf(stderr, "  relaxed muscle pixel %d %d %d\n", p[0], p[1], p[2]);
+    /* muscle off: the same pixel is the humerus or background */
+    RenderDef off = def;
+    off.draw_muscles = 0;
+    Renderer *rd_off = render_create(&g_model, &off, &err);
+    int rc3 = rd_off ? render_draw(rd_off, &g_model, s, &err) : 1;
+    int hidden = rd_off && (is_background(pixel(rd_off, x, y)) || is_shade_of(pixel(rd_off, x, y), HUMERUS_COLOR));
+    /* width by force */
+    RenderDef wide = def;
+    wide.muscle_width_by_force = 1;
+    Renderer *rd_w = render_create(&g_model, &wide, &err);
+    ms.tension = 0.0;
+    int rc4 = rd_w ? render_draw(rd_w, &g_model, s, &err) : 1;
+    int w_slack = rd_w ? row_width(rd_w, x, y, 40) : 0;
+    ms.tension = 100.0;
+    int rc5 = rd_w ? render_draw(rd_w, &g_model, s, &err) : 1;
+    int w_full = rd_w ? row_width(rd_w, x, y, 40) : 0;
+    unfake_muscle(s, own);
+    render_destroy(rd_w);
+    render_destroy(rd_off);
+    render_destroy(rd);
+    sim_destroy(s);
+    ENSURE(rc == 0 && rc2 == 0 && rc3 == 0 && rc4 == 0 && rc5 == 0);
+    ENSURE(on);
+    ENSURE(red);
+    ENSURE(blue);
+    ENSURE(hidden);
+    ENSURE(w_slack >= 2);
+    ENSURE(w_full > 2 * w_slack);
+    return 0;
+}
+
+/* an external load is a green arrow from its point along the force; none when draw_loads = 0 */
+static int test_load_arrow(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(90, 0);
+    ENSURE(s != NULL);
+    int hand = model_find_body(&g_model, "hand");
+    ENSURE(hand >= 0);
+    g_model.nloads = 1;
+    memset(&g_model.loads[0], 0, sizeof g_model.loads[0]);
+    g_model.loads[0].body = hand;
+    v3_set(g_model.loads[0].point, 0, -0.30, 0.004);
+    v3_set(s->load_force[0], 0, -15, 0); /* 15 cm arrow */
+    double p[3], q[3], beyond[3];
+    world_of(s, hand, 0, -0.30, 0.004, p);
+    v3_copy(q, p);
+    q[1] -= 0.08;
+    v3_copy(beyond, p);
+    beyond[1] -= 0.20;
+    int x, y, xb, yb;
+    int rc = render_draw(rd, &g_model, s, &err);
+    int on = pixel_of(rd, q, &x, &y) && pixel_of(rd, beyond, &xb, &yb);
+    const unsigned char *c = pixel(rd, x, y);
+    int green = on && c[1] > 80 && c[1] > 2 * c[0] && c[1] > 2 * c[2];
+    if (!green) fprintf(stderr, "  arrow pixel %d %d %d\n", c[0], c[1], c[2]);
+    int past_tip = on && is_background(pixel(rd, xb, yb));
+    RenderDef off = def;
+    off.draw_loads = 0;
+    Renderer *rd_off = render_create(&g_model, &off, &err);
+    int rc2 = rd_off ? render_draw(rd_off, &g_model, s, &err) : 1;
+    int gone = rd_off && is_background(pixel(rd_off, x, y));
+    g_model.nloads = 0;
+    render_destroy(rd_off);
+    render_destroy(rd);
+    sim_destroy(s);
+    ENSURE(rc == 0 && rc2 == 0);
+    ENSURE(green);
+    ENSURE(past_tip);
+    ENSURE(gone);
+    return 0;
+}
+
+/* the text overlay writes dark pixels in the top-left corner that depend on the state */
+static int test_overlay(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    def.draw_overlay = 1;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(30, 10);
+    ENSURE(s != NULL);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    int W = render_width(rd);
+    size_t box = (size_t)W * 30 * 4;
+    unsigned char *a = malloc(box);
+    ENSURE(a != NULL);
+    memcpy(a, render_pixels(rd), box);
+    int dark = 0;
+    for (int y = 0; y < 30; y++)
+        for (int x = 0; x < 400; x++) dark += pixel(rd, x, y)[0] < 60;
+    ENSURE(dark > 200);
+    sim_set_coordinates(s, DEG2RAD(31), DEG2RAD(10), 0, 0);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    ENSURE(memcmp(a, render_pixels(rd), box) != 0);
+    free(a);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+/* the same state renders to the same bytes, in one renderer and in a fresh one; axes and
+ * grid on to cover every drawing path */
+static int test_deterministic_frames(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    def.draw_axes = 1;
+    def.draw_grid = 1;
+    def.draw_overlay = 1;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(60, 40);
+    ENSURE(s != NULL);
+    size_t n = (size_t)render_width(rd) * render_height(rd) * 4;
+    unsigned char *a = malloc(n);
+    ENSURE(a != NULL);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    memcpy(a, render_pixels(rd), n);
+    sim_set_coordinates(s, DEG2RAD(10), 0, 0, 0);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    ENSURE(memcmp(a, render_pixels(rd), n) != 0);
+    sim_set_coordinates(s, DEG2RAD(60), DEG2RAD(40), 0, 0);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    ENSURE(memcmp(a, render_pixels(rd), n) == 0);
+    Renderer *rd2 = render_create(&g_model, &def, &err);
+    ENSURE(rd2 != NULL);
+    ENSURE(render_draw(rd2, &g_model, s, &err) == 0);
+    ENSURE(memcmp(a, render_pixels(rd2), n) == 0);
+    for (size_t k = 3; k < n; k += 4) ENSURE(render_pixels(rd2)[k] == 255);
+    render_destroy(rd2);
+    free(a);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+static unsigned char *read_file_bytes(const char *path, long *len) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    *len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *b = malloc((size_t)*len + 1);
+    if (b && fread(b, 1, (size_t)*len, f) != (size_t)*len) {
+        free(b);
+        b = NULL;
+    }
+    fclose(f);
+    return b;
+}
+
+/* PNG: RGB 8-bit of the frame, identical bytes twice, an error for an unwritable path */
+static int test_png(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    def.width = 321; /* odd sizes for the row stride */
+    def.height = 243;
+    def.draw_overlay = 1;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(45, 0);
+    ENSURE(s != NULL);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    char pa[128], pb[128];
+    snprintf(pa, sizeof pa, "%s/a.png", g_dir);
+    snprintf(pb, sizeof pb, "%s/b.png", g_dir);
+    ENSURE(render_write_png(rd, pa, &err) == 0);
+    ENSURE(render_write_png(rd, pb, &err) == 0);
+    long la = 0, lb = 0;
+    unsigned char *ba = read_file_bytes(pa, &la), *bb = read_file_bytes(pb, &lb);
+    ENSURE(ba && bb && la > 100 && la == lb && memcmp(ba, bb, (size_t)la) == 0);
+    free(ba);
+    free(bb);
+    /* decode and compare with the frame */
+    png_image img;
+    memset(&img, 0, sizeof img);
+    img.version = PNG_IMAGE_VERSION;
+    ENSURE(png_image_begin_read_from_file(&img, pa));
+    ENSURE(img.width == 321 && img.height == 243);
+    ENSURE((img.format & PNG_FORMAT_FLAG_ALPHA) == 0);
+    img.format = PNG_FORMAT_RGB;
+    unsigned char *rgb = malloc(PNG_IMAGE_SIZE(img));
+    ENSURE(rgb != NULL);
+    ENSURE(png_image_finish_read(&img, NULL, rgb, 0, NULL));
+    size_t mismatches = 0;
+    for (int y = 0; y < 243; y++)
+        for (int x = 0; x < 321; x++)
+            mismatches += memcmp(rgb + ((size_t)y * 321 + x) * 3, pixel(rd, x, y), 3) != 0;
+    free(rgb);
+    ENSURE(mismatches == 0);
+    /* unwritable */
+    ElbowError e2 = {0};
+    ENSURE(render_write_png(rd, "/proc/nonexistent/x.png", &e2) != 0);
+    ENSURE(e2.code == ELBOW_EXIT_RENDER);
+    ENSURE(strstr(e2.msg, "/proc/nonexistent/x.png") != NULL);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+/* every mesh vertex of the bodies at the given pose projects inside the frame */
+static int all_in_frame(const Renderer *rd, const SimState *s) {
+    for (int i = 0; i < g_model.nbodies; i++) {
+        const Mesh *me = &g_model.meshes[i];
+        for (int v = 0; v < me->nvertices; v++) {
+            double w[3], px, py;
+            sim_point_world(s, i, me->vertices + 3 * v, w);
+            if (!render_project(rd, w, &px, &py)) return 0;
+            if (px < 0 || py < 0 || px > render_width(rd) || py > render_height(rd)) return 0;
+        }
+    }
+    return 1;
+}
+
+/* named views aim at the arm's centre and, from render_fit_distance, show the whole arm at
+ * both flexion limits; screen directions; points behind the eye are rejected */
+static int test_project(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(0, 0);
+    ENSURE(s != NULL);
+    ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+    double t[3], px, py;
+    render_view_target(rd, t);
+    ENSURE(render_project(rd, t, &px, &py));
+    ENSURE_NEAR(px, 320, 1e-6);
+    ENSURE_NEAR(py, 240, 1e-6);
+    /* the target lies between the trochlea and the reach of the flexed forearm */
+    double troch[3];
+    world_of(s, g_model.elbow.humerus, g_model.elbow.trochlea[0], g_model.elbow.trochlea[1], g_model.elbow.trochlea[2], troch);
+    ENSURE(fabs(t[1] - troch[1]) < 0.15 && t[0] > troch[0] && t[0] < troch[0] + 0.25);
+    /* +x (anterior) is to the right, +y up, in the side view */
+    double a[3] = {t[0] + 0.1, t[1] + 0.1, t[2]};
+    ENSURE(render_project(rd, a, &px, &py));
+    ENSURE(px > 320 && py < 240);
+    double behind[3] = {t[0], t[1], t[2] + 1.5};
+    ENSURE(render_project(rd, behind, &px, &py) == 0);
+    /* front view: lateral (+z) is to the left seen from anterior; top view: anterior up */
+    RenderDef fr = def;
+    fr.view = VIEW_FRONT;
+    Renderer *rf = render_create(&g_model, &fr, &err);
+    ENSURE(rf != NULL);
+    ENSURE(render_draw(rf, &g_model, s, &err) == 0);
+    double lat[3] = {t[0], t[1], t[2] + 0.1};
+    ENSURE(render_project(rf, lat, &px, &py));
+    ENSURE(px < 320);
+    render_destroy(rf);
+    RenderDef tp = def;
+    tp.view = VIEW_TOP;
+    Renderer *rt = render_create(&g_model, &tp, &err);
+    ENSURE(rt != NULL);
+    ENSURE(render_draw(rt, &g_model, s, &err) == 0);
+    double ant[3] = {t[0] + 0.1, t[1], t[2]};
+    ENSURE(render_project(rt, ant, &px, &py));
+    ENSURE(py < 240);
+    render_destroy(rt);
+    /* at the fit distance every named view shows the whole arm at both flexion limits */
+    const CameraView views[4] = {VIEW_SIDE, VIEW_FRONT, VIEW_TOP, VIEW_FOLLOW};
+    for (int v = 0; v < 4; v++) {
+        RenderDef fit = def;
+        fit.view = views[v];
+        double dfit = render_fit_distance(&g_model, &fit);
+        ENSURE(dfit > 0.3 && dfit < 3.0);
+        fit.distance = (v % 2) ? 0.0 : dfit; /* 0 = fit */
+        Renderer *rv = render_create(&g_model, &fit, &err);
+        ENSURE(rv != NULL);
+        const double flex[3] = {g_model.elbow.flexion_min, 1.0, g_model.elbow.flexion_max};
+        for (int k = 0; k < 3; k++) {
+            sim_set_coordinates(s, flex[k], g_model.elbow.pronation_max, 0, 0);
+            ENSURE(render_draw(rv, &g_model, s, &err) == 0);
+            if (!all_in_frame(rv, s)) fprintf(stderr, "  view %d at %.3f m, flexion %.2f: arm leaves the frame\n", (int)views[v], fit.distance, flex[k]);
+            ENSURE(all_in_frame(rv, s));
+        }
+        render_destroy(rv);
+    }
+    /* follow: the forearm midpoint (trochlea..DRUJ) stays centred when flexed */
+    RenderDef fo = def;
+    fo.view = VIEW_FOLLOW;
+    Renderer *rw = render_create(&g_model, &fo, &err);
+    ENSURE(rw != NULL);
+    sim_set_coordinates(s, DEG2RAD(100), 0, 0, 0);
+    ENSURE(render_draw(rw, &g_model, s, &err) == 0);
+    double tw[3], uw[3], m[3];
+    world_of(s, g_model.elbow.humerus, g_model.elbow.trochlea[0], g_model.elbow.trochlea[1], g_model.elbow.trochlea[2], tw);
+    world_of(s, g_model.elbow.ulna, g_model.elbow.druj[0], g_model.elbow.druj[1], g_model.elbow.druj[2], uw);
+    v3_add(m, tw, uw);
+    v3_scale(m, m, 0.5);
+    ENSURE(render_project(rw, m, &px, &py));
+    ENSURE_NEAR(px, 320, 1e-6);
+    ENSURE_NEAR(py, 240, 1e-6);
+    render_destroy(rw);
+    sim_destroy(s);
+    render_destroy(rd);
+    return 0;
+}
+
+/* a bad RenderDef fails with ELBOW_EXIT_SCENE and the key's name; render_create refuses it */
+static int test_check_def(void) {
+    ElbowError err = {0};
+    RenderDef ok = test_def();
+    ENSURE(render_check_def(&ok, &err) == 0);
+    struct {
+        const char *key;
+        RenderDef r;
+    } bad[12];
+    int n = 0;
+    for (int k = 0; k < 12; k++) bad[k].r = ok;
+    bad[n].key = "render.width";       bad[n++].r.width = 0;
+    bad[n].key = "render.height";      bad[n++].r.height = 9000;
+    bad[n].key = "render.fps";         bad[n++].r.fps = 0;
+    bad[n].key = "render.camera.fov_deg"; bad[n++].r.fov_deg = 0;
+    bad[n].key = "render.camera.fov_deg"; bad[n++].r.fov_deg = 170;
+    bad[n].key = "render.camera.distance"; bad[n++].r.distance = -1;
+    bad[n].key = "render.background";  bad[n++].r.background[1] = 1.5;
+    /* custom camera: eye at the target, up along the view, a NaN */
+    RenderDef c = ok;
+    c.view = VIEW_CUSTOM;
+    v3_set(c.eye, 0, 0, 1);
+    v3_set(c.target, 0, 0, 0);
+    v3_set(c.up, 0, 1, 0);
+    ENSURE(render_check_def(&c, &err) == 0);
+    bad[n].key = "render.camera.eye";  bad[n].r = c; v3_set(bad[n++].r.eye, 0, 0, 0);
+    bad[n].key = "render.camera.up";   bad[n].r = c; v3_set(bad[n++].r.up, 0, 0, -2);
+    bad[n].key = "render.camera.up";   bad[n].r = c; v3_set(bad[n++].r.up, 0, 0, 0);
+    bad[n].key = "render.camera.target"; bad[n].r = c; bad[n++].r.target[0] = NAN;
+    for (int k = 0; k < n; k++) {
+        ElbowError e = {0};
+        int rc = render_check_def(&bad[k].r, &e);
+        if (rc != ELBOW_EXIT_SCENE || e.code != ELBOW_EXIT_SCENE || strncmp(e.msg, bad[k].key, strlen(bad[k].key)) != 0)
+            fprintf(stderr, "  case %d (%s): rc %d, msg '%s'\n", k, bad[k].key, rc, e.msg);
+        ENSURE(rc == ELBOW_EXIT_SCENE && e.code == ELBOW_EXIT_SCENE);
+        ENSURE(strncmp(e.msg, bad[k].key, strlen(bad[k].key)) == 0);
+    }
+    ENSURE(setup() == 0);
+    ElbowError e = {0};
+    ENSURE(render_create(&g_model, &bad[0].r, &e) == NULL);
+    ENSURE(e.code == ELBOW_EXIT_SCENE && strstr(e.msg, "render.width"));
+    return 0;
+}
+
+/* ffmpeg on PATH: three frames become an mp4; without ffmpeg: 1 and a message, frames kept */
+static int test_video(void) {
+    ENSURE(setup() == 0);
+    char frames[128], out[128], path[200];
+    snprintf(frames, sizeof frames, "%s/frames", g_dir);
+    snprintf(out, sizeof out, "%s/video.mp4", g_dir);
+    ENSURE(mkdir(frames, 0777) == 0 || errno == EEXIST);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    def.width = 161; /* odd: needs padding for yuv420p */
+    def.height = 120;
+    def.draw_overlay = 1;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(0, 0);
+    ENSURE(s != NULL);
+    for (int k = 0; k < 3; k++) {
+        sim_set_coordinates(s, DEG2RAD(30.0 * k), 0, 0, 0);
+        s->time = k / def.fps;
+        ENSURE(render_draw(rd, &g_model, s, &err) == 0);
+        snprintf(path, sizeof path, "%s/frame_%06d.png", frames, k);
+        ENSURE(render_write_png(rd, path, &err) == 0);
+    }
+    sim_destroy(s);
+    render_destroy(rd);
+    /* no ffmpeg: PATH without it */
+    const char *old = getenv("PATH");
+    char *saved = old ? strdup(old) : NULL;
+    setenv("PATH", "/nonexistent-dir", 1);
+    ElbowError e1 = {0};
+    int rc1 = render_assemble_video(frames, def.fps, out, &e1);
+    if (saved) setenv("PATH", saved, 1);
+    else unsetenv("PATH");
+    free(saved);
+    ENSURE(rc1 == 1);
+    ENSURE(strstr(e1.msg, "ffmpeg") && strstr(e1.msg, frames));
+    struct stat st;
+    ENSURE(stat(path, &st) == 0); /* frames kept */
+    /* with ffmpeg (skipped where it is not installed) */
+    ElbowError e2 = {0};
+    int rc2 = render_assemble_video(frames, def.fps, out, &e2);
+    if (rc2 == 1) {
+        printf("  (ffmpeg not on PATH: video assembly not exercised)\n");
+        return 0;
+    }
+    if (rc2) fprintf(stderr, "  %s\n", e2.msg);
+    ENSURE(rc2 == 0);
+    ENSURE(stat(out, &st) == 0 && st.st_size > 100);
+    /* an empty folder is an error, not a crash */
+    ElbowError e3 = {0};
+    ENSURE(render_assemble_video(g_dir, def.fps, out, &e3) == ELBOW_EXIT_RENDER);
+    ENSURE(strstr(e3.msg, "no frame_") != NULL);
+    return 0;
+}
+
+/* the shipped scene (meshes, nine muscles with wrapping paths through path_polyline): relaxed
+ * muscles are blue, fully active ones red, and nothing else on screen is */
+static int test_shipped_scene(void) {
+    static ElbowModel m;
+    if (access("scenes/elbow.yaml", R_OK) != 0) {
+        printf("  (scenes/elbow.yaml not found: skipped)\n");
+        return 0;
+    }
+    ElbowError err = {0};
+    if (run_load_model("scenes/elbow.yaml", NULL, 0, &m, &err)) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(err.code == 0);
+    ENSURE(m.nmuscles > 0);
+    SimState *s = sim_create(&m, &err);
+    ENSURE(s != NULL);
+    RenderDef def = test_def();
+    def.distance = 0; /* fit the arm */
+    Renderer *rd = render_create(&m, &def, &err);
+    ENSURE(rd != NULL);
+    int counts[2][2] = {{0, 0}, {0, 0}}; /* [activation 0/1][blue, red] */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < m.nmuscles; i++) s->muscle[i].activation = pass;
+        ENSURE(render_draw(rd, &m, s, &err) == 0);
+        for (int y = 0; y < render_height(rd); y++)
+            for (int x = 0; x < render_width(rd); x++) {
+                const unsigned char *p = pixel(rd, x, y);
+                counts[pass][0] += p[2] > 80 && p[2] > 2 * p[0] && p[2] > 2 * p[1];
+                counts[pass][1] += p[0] > 80 && p[0] > 2 * p[1] && p[0] > 2 * p[2];
+            }
+    }
+    render_destroy(rd);
+    sim_destroy(s);
+    model_free(&m);
+    ENSURE(counts[0][0] > 300 && counts[0][1] == 0);
+    ENSURE(counts[1][1] > 300 && counts[1][0] == 0);
+    return 0;
+}
+
+TEST_MAIN(test_known_pose_pixels, test_flexion_moves_forearm_only, test_muscle_activation_colour,
+          test_load_arrow, test_overlay, test_deterministic_frames, test_png, test_project,
+          test_check_def, test_video, test_shipped_scene)
