@@ -56,8 +56,9 @@ void render_destroy(Renderer *rd);
 /* the world point [m] the named views aim at (see the camera notes above) */
 void render_view_target(const Renderer *rd, double target[3]);
 /* camera distance [m] at which r's named view (width, height, fov_deg, view) shows the arm's
- * whole range of motion with a 5% margin; e.g. about 1.2 m for the shipped meshes seen from
- * the side at 35 deg; VIEW_FOLLOW allows for the moving centre; VIEW_CUSTOM: as VIEW_SIDE */
+ * whole range of motion with a 5% margin (shipped meshes at 640x480, 35 deg: side 1.44 m,
+ * front 1.61, top 1.20, follow 1.45); VIEW_FOLLOW allows for the moving centre;
+ * VIEW_CUSTOM: as VIEW_SIDE */
 double render_fit_distance(const ElbowModel *m, const RenderDef *r);
 
 /* if ffmpeg is on PATH, assembles <frames_dir>/frame_%06d.png (numbering from the lowest
