@@ -10,7 +10,7 @@
 
 static void usage(FILE *f) {
     fprintf(f,
-            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet]\n"
+            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
             "       elbowsim --version | --help\n"
@@ -20,6 +20,8 @@ static void usage(FILE *f) {
             "  --set   override one scene value, e.g. --set experiment.duration=2\n"
             "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
             "  --force replace an existing run folder of the same name\n"
+            "  --frames render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)\n"
+            "  --video also assemble frames.mp4 with ffmpeg, if installed\n"
             "\n"
             "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
             "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
@@ -46,7 +48,7 @@ int main(int argc, char **argv) {
     }
     const char *scene = NULL;
     const char *overrides[MAX_OVERRIDES];
-    int noverrides = 0, force = 0, quiet = 0, coordinate = 0;
+    int noverrides = 0, force = 0, quiet = 0, coordinate = 0, frames = 0, video = 0;
     double step_deg = 10;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -76,6 +78,10 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--frames")) {
+            frames = 1;
+        } else if (!strcmp(a, "--video")) {
+            video = 1;
         } else if (!strcmp(a, "--force")) {
             force = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
@@ -121,7 +127,7 @@ int main(int argc, char **argv) {
         return rc;
     }
     run_install_signal_handlers();
-    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1};
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
     if (rc) {

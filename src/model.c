@@ -39,7 +39,7 @@ void model_init(ElbowModel *m) {
     r->fps = 30;
     r->view = VIEW_SIDE;
     r->fov_deg = 35;
-    r->distance = 0.9;
+    r->distance = 0.0; /* 0 = fit the arm's whole range of motion (render_fit_distance) */
     v3_set(r->eye, 0.0, -0.05, 0.9);
     v3_set(r->target, 0.0, -0.05, 0.0);
     v3_set(r->up, 0, 1, 0);

@@ -154,7 +154,9 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
         fprintf(f, "setup_wall_s: %.6f\nrun_wall_s: %.6f\n", sum->setup_seconds, sum->wall_seconds);
         if (sum->wall_seconds > 0 && s)
             fprintf(f, "simulated_s_per_wall_s: %.6g\n", s->time / sum->wall_seconds);
+        fprintf(f, "frames: %ld\n", sum->frames);
         fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
+        if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
         io_failed |= ferror(f) != 0;
         io_failed |= fclose(f) != 0;
     } else {

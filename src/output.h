@@ -27,6 +27,7 @@ typedef struct {
     double wall_seconds;  /* wall-clock time of the step loop */
     double setup_seconds; /* scene parse + meshes + build */
     long steps;
+    long frames;          /* PNG frames written */
 } RunSummary;
 
 /* creates the temporary run folder (refusing an existing final folder unless force) and

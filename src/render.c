@@ -191,12 +191,12 @@ int render_check_def(const RenderDef *r, ElbowError *err) {
     if (!(isfinite(r->fps) && r->fps > 0.0 && r->fps <= 1000.0))
         return elbow_fail(err, ELBOW_EXIT_SCENE, "render.fps: expected frames per simulated second in (0, 1000], got %g", r->fps);
     if (!(r->view >= VIEW_FRONT && r->view <= VIEW_CUSTOM))
-        return elbow_fail(err, ELBOW_EXIT_SCENE, "render.camera.view: expected one of front, side, top, follow, custom (got enum value %d)", (int)r->view);
+        return elbow_fail(err, ELBOW_EXIT_SCENE, "render.view: expected one of front, side, top, follow, custom (got enum value %d)", (int)r->view);
     if (!(isfinite(r->fov_deg) && r->fov_deg > 1.0 && r->fov_deg < 170.0))
-        return elbow_fail(err, ELBOW_EXIT_SCENE, "render.camera.fov_deg: expected a vertical field of view between 1 and 170 deg (exclusive), got %g", r->fov_deg);
+        return elbow_fail(err, ELBOW_EXIT_SCENE, "render.fov_deg: expected a vertical field of view between 1 and 170 deg (exclusive), got %g", r->fov_deg);
     if (r->view != VIEW_CUSTOM && !(isfinite(r->distance) && r->distance >= 0.0 && r->distance <= 1000.0))
         return elbow_fail(err, ELBOW_EXIT_SCENE,
-                          "render.camera.distance: expected a camera distance in (0, 1000] m for the named "
+                          "render.distance: expected a camera distance in (0, 1000] m for the named "
                           "views, or 0 to fit the whole arm, got %g", r->distance);
     if (r->view == VIEW_CUSTOM) {
         if (!finite3(r->eye))

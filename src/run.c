@@ -7,10 +7,12 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "output.h"
 #include "path.h"
+#include "render.h"
 #include "scene.h"
 #include "vec3.h"
 
@@ -106,6 +108,25 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
         free(m);
         return err->code;
     }
+    /* frames: the renderer reads the model and the state, one PNG every 1/fps s */
+    Renderer *rd = NULL;
+    int want_frames = opt->write_output && (m->render.enabled || opt->frames || opt->video);
+    char frames_dir[ELBOW_PATH_MAX + 200] = "";
+    if (want_frames) {
+        snprintf(frames_dir, sizeof frames_dir, "%s/frames", out.tmp_dir);
+        rd = render_create(m, &m->render, err);
+        if (!rd || mkdir(frames_dir, 0777)) {
+            if (rd) elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the frames folder", frames_dir);
+            render_destroy(rd);
+            output_abort(&out);
+            sim_destroy(s);
+            model_free(m);
+            free(m);
+            return err->code;
+        }
+    }
+    long nframes = want_frames ? (long)floor(m->experiment.duration * m->render.fps + 1e-9) : 0;
+    long frame = 0;
     res->setup_seconds = run_now_seconds() - t_setup;
     const ExperimentDef *x = &m->experiment;
     long nsteps = (long)llround(x->duration / x->timestep);
@@ -115,7 +136,20 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
     const char *status = "complete";
     char message[600] = "";
     if (opt->write_output) output_row(&out, s);
-    for (long k = 0; k < nsteps; k++) {
+    for (long k = 0; k <= nsteps; k++) {
+        /* frames due at this time (frame j shows t = j / fps) */
+        while (frame < nframes && s->time + 0.5 * x->timestep >= (double)frame / m->render.fps) {
+            char path[ELBOW_PATH_MAX + 240];
+            snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
+            if (render_draw(rd, m, s, err) || render_write_png(rd, path, err)) break;
+            frame++;
+        }
+        if (err->code) {
+            status = "failed";
+            snprintf(message, sizeof message, "rendering failed: %.500s", err->msg);
+            break;
+        }
+        if (k == nsteps) break;
         if (run_interrupted()) {
             status = "interrupted";
             snprintf(message, sizeof message, "interrupted by signal at t = %.6f s (step %ld of %ld)",
@@ -141,12 +175,21 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
     }
     if (show_progress) fprintf(stderr, "\r%70s\r", "");
     res->wall_seconds = run_now_seconds() - t0;
+    res->frames = frame;
+    render_destroy(rd);
+    if (want_frames && (m->render.video || opt->video) && strcmp(status, "complete") == 0) {
+        ElbowError verr = {0, ""};
+        char mp4[ELBOW_PATH_MAX + 240];
+        snprintf(mp4, sizeof mp4, "%s/frames.mp4", out.tmp_dir);
+        if (render_assemble_video(frames_dir, m->render.fps, mp4, &verr))
+            fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", verr.msg);
+    }
     res->steps = s->step;
     res->sim_time = s->time;
     res->final_flexion = s->flexion;
     res->final_pronation = s->pronation;
     if (opt->write_output) {
-        RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step};
+        RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step, frame};
         if (output_finish(&out, m, s, &sum, opt->force, err) == 0)
             snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
         else
@@ -162,7 +205,10 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
                res->wall_seconds > 0 ? (double)s->step / res->wall_seconds : 0.0);
         printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
                RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
-        if (res->out_dir[0]) printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml)\n", res->out_dir);
+        if (res->out_dir[0])
+            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s)\n", res->out_dir,
+                   frame ? ", frames/" : "");
+        if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     sim_destroy(s);
     model_free(m);

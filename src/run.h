@@ -14,6 +14,8 @@ typedef struct {
     int force;                    /* replace an existing run folder */
     int quiet;                    /* no progress or summary on stdout */
     int write_output;             /* 0 = simulate only (tests, benchmarks) */
+    int frames;                   /* 1 = render PNG frames even if render.enabled is false */
+    int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
 } RunOptions;
 
 typedef struct {
@@ -25,6 +27,7 @@ typedef struct {
     double final_flexion, final_pronation; /* [rad] */
     double max_residual;          /* [m] worst of eqs. 3-5 over the run */
     double max_axial;             /* [rad] worst |eq. 6| over the run */
+    long frames;                  /* PNG frames written */
 } RunResult;
 
 /* runs a scene end to end; returns 0 or an ELBOW_EXIT_* code with err filled */

@@ -1009,7 +1009,7 @@ static int read_render(Walk *w, ElbowModel *m, SNode *root) {
         pop(w, s2);
     }
     if (get_number(w, n, "fov_deg", (Range){1, 170, 0, 0, "deg"}, &r->fov_deg)) return w->err->code;
-    if (get_number(w, n, "distance", (Range){0.01, 100, 0, 0, "m"}, &r->distance)) return w->err->code;
+    if (get_number(w, n, "distance", (Range){0, 100, 0, 0, "m (0 = fit the arm)"}, &r->distance)) return w->err->code;
     if (get_vec(w, n, "background", 3, (Range){0, 1, 0, 0, ""}, r->background, NULL)) return w->err->code;
     SNode *dn;
     if (get_map(w, n, "draw", &dn)) return w->err->code;

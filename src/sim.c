@@ -655,7 +655,11 @@ static double muscle_stage(SimState *s, double dt, double *power_prev_end) {
             T = linear_hill_step(p, &ms->linear_hill, ms->length, ms->voltage, dt);
             double st = linear_hill_stimulus_tension(p, ms->voltage);
             ms->active_force = linear_hill_length_tension(p, ms->length) * st;
-            ms->activation = p->st_amplitude > 0 ? fmin(1.0, st / p->st_amplitude) : 0.0;
+            /* neural drive: where the voltage sits between the curve's lower limit (rest)
+             * and its midpoint (half of the stimulus-tension amplitude), 0..1 */
+            double v0 = p->st_use_limits ? p->st_lower_limit : p->st_x_offset - 0.06;
+            double span = p->st_x_offset - v0;
+            ms->activation = span > 0 ? fmin(1.0, fmax(0.0, (ms->voltage - v0) / span)) : 0.0;
         } else {
             ms->activation = hill_flv_activation_step(&md->hill_flv, ms->activation, ms->excitation, dt);
             HillFlvResult r = hill_flv_rigid(&md->hill_flv, ms->length, ms->speed, ms->activation);

@@ -32,7 +32,8 @@ typedef struct {
     /* stage activation */
     double voltage;            /* [V] driving neuron's membrane voltage (linear-hill input) */
     double excitation;         /* hill-flv excitation 0..1 */
-    double activation;         /* 0..1: hill-flv activation; linear-hill A / max active force */
+    double activation;         /* 0..1: hill-flv activation; linear-hill neural drive, (V - ST lower
+                                  limit) / (ST midpoint - lower limit): 0 at rest, 1 at the midpoint */
     double active_force;       /* [N] linear-hill A = TL ST; hill-flv F0 a fL fV */
     /* stage force */
     double tension;            /* [N] applied along the path */

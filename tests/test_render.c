@@ -675,9 +675,9 @@ static int test_check_def(void) {
     bad[n].key = "render.width";       bad[n++].r.width = 0;
     bad[n].key = "render.height";      bad[n++].r.height = 9000;
     bad[n].key = "render.fps";         bad[n++].r.fps = 0;
-    bad[n].key = "render.camera.fov_deg"; bad[n++].r.fov_deg = 0;
-    bad[n].key = "render.camera.fov_deg"; bad[n++].r.fov_deg = 170;
-    bad[n].key = "render.camera.distance"; bad[n++].r.distance = -1;
+    bad[n].key = "render.fov_deg"; bad[n++].r.fov_deg = 0;
+    bad[n].key = "render.fov_deg"; bad[n++].r.fov_deg = 170;
+    bad[n].key = "render.distance"; bad[n++].r.distance = -1;
     bad[n].key = "render.background";  bad[n++].r.background[1] = 1.5;
     /* custom camera: eye at the target, up along the view, a NaN */
     RenderDef c = ok;
