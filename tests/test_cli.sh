@@ -53,5 +53,23 @@ if [ "$rc" = 6 ] && [[ "$err" == *"t = "* ]] && [[ "$err" == *"Likely cause"* ]]
   ok "fault: exit 6, boom.failed/ kept: $(echo "$err" | head -1 | cut -c1-150)"
 else bad "fault: rc $rc: $err"; fi
 
+# 5. frames: duration x fps PNG files, byte-identical across two runs
+run scenes/biceps_impulse.yaml --frames --set experiment.duration=1 --set render.fps=24 --set output.name=f1
+run scenes/biceps_impulse.yaml --frames --set experiment.duration=1 --set render.fps=24 --set output.name=f2
+nf=$(ls "$root/f1/frames" | grep -c '^frame_[0-9]\{6\}\.png$')
+same=1
+for f in "$root"/f1/frames/*.png; do cmp -s "$f" "$root/f2/frames/$(basename "$f")" || same=0; done
+if [ "$nf" = 24 ] && [ -f "$root/f1/frames/frame_000001.png" ] && [ -f "$root/f1/frames/frame_000024.png" ] && [ "$same" = 1 ]; then
+  ok "frames: 24 PNG files for 1 s at 24 fps, identical across two runs"
+else bad "frames: $nf files, identical=$same"; fi
+grep -q "^frames: 24" "$root/f1/metadata.yaml" && ok "metadata counts the frames" || bad "metadata frames"
+# a bad camera is refused before anything is written
+err=$("$elbowsim" run scenes/biceps_impulse.yaml --frames --quiet --set "output.root=$root" --set output.name=cam \
+  --set 'render.camera={eye: [0.1, 0, 0.5], target: [0.1, 0, 0.5], up: [0, 1, 0]}' 2>&1); rc=$?
+if [ "$rc" = 3 ] && [[ "$err" == *"render.camera.eye"* ]] && [ ! -e "$root/cam" ]; then ok "bad camera: exit 3: $(echo "$err" | cut -c1-120)"; else bad "bad camera: rc $rc: $err"; fi
+err=$("$elbowsim" run scenes/biceps_impulse.yaml --frames --quiet --set "output.root=$root" --set output.name=cam \
+  --set render.fov_deg=0 2>&1); rc=$?
+if [ "$rc" = 3 ] && [[ "$err" == *"render.fov_deg"* ]]; then ok "bad field of view: exit 3"; else bad "bad fov: rc $rc: $err"; fi
+
 echo "$((n - fail))/$n passed"
 [ "$fail" -eq 0 ]
