@@ -186,6 +186,15 @@ typedef struct {
     int record_every;          /* write a CSV row every N steps */
 } OutputDef;
 
+#define ELBOW_MAX_SWEEP 64
+
+/* a parameter sweep: the scene is run once per value, with `key` set to it */
+typedef struct {
+    char key[256];                 /* dotted scene key, e.g. experiment.loads.weight.weight_kg */
+    int nvalues;                   /* 0 = no sweep */
+    char values[ELBOW_MAX_SWEEP][64]; /* YAML scalar text of each value */
+} SweepDef;
+
 typedef struct ElbowModel {
     char scene_path[ELBOW_PATH_MAX]; /* the scene file given by the user */
     int nbodies;
@@ -196,6 +205,7 @@ typedef struct ElbowModel {
     ExperimentDef experiment;
     OutputDef output;
     RenderDef render;
+    SweepDef sweep;
     int nmuscles;
     MuscleDef *muscles;                /* [nmuscles], owned */
     int nneurons;

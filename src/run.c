@@ -1,6 +1,7 @@
 /* Run driver: scene -> model -> state -> step loop -> output. */
 #include "run.h"
 
+#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -12,6 +13,7 @@
 
 #include "output.h"
 #include "path.h"
+#include "plot.h"
 #include "render.h"
 #include "scene.h"
 #include "vec3.h"
@@ -81,7 +83,101 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
     return 0;
 }
 
+static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err);
+
+/* a sweep: one run per value (key=value appended to the overrides) into
+ * <root>/<name>/<leaf>_<value>/, then <root>/<name>/sweep.csv with the settled state of each
+ * (the state at the end of the run) and the sweep plots */
+static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res, ElbowError *err) {
+    const SweepDef *sw = &m->sweep;
+    char dir[ELBOW_PATH_MAX + 80], tmp[ELBOW_PATH_MAX + 120], path[ELBOW_PATH_MAX + 200];
+    snprintf(dir, sizeof dir, "%s/%s", m->output.root, m->output.name);
+    snprintf(tmp, sizeof tmp, "%s/.%s.sweep-%ld", m->output.root, m->output.name, (long)getpid());
+    struct stat st;
+    if (!opt->force && stat(dir, &st) == 0)
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: a sweep folder of that name exists; pass --force to replace it", dir);
+    output_remove_tree(tmp);
+    if (mkdir(m->output.root, 0777) && errno != EEXIST)
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "output root '%s': cannot create it: %s", m->output.root, strerror(errno));
+    if (mkdir(tmp, 0777))
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the sweep folder: %s", tmp, strerror(errno));
+    const char *leaf = strrchr(sw->key, '.');
+    leaf = leaf ? leaf + 1 : sw->key;
+    snprintf(path, sizeof path, "%s/sweep.csv", tmp);
+    FILE *csv = fopen(path, "w");
+    if (!csv) {
+        output_remove_tree(tmp);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot write", path);
+    }
+    fprintf(csv, "%s,settled_flexion_deg,settled_elevation_deg,settled_pronation_deg,final_flexion_rate_deg_s", leaf);
+    for (int i = 0; i < m->nmuscles; i++) fprintf(csv, ",%s_tension_N", m->muscles[i].name);
+    fputc('\n', csv);
+    int rc = 0;
+    for (int v = 0; v < sw->nvalues && !rc; v++) {
+        const char *ov[260];
+        int n = 0;
+        for (int k = 0; k < opt->noverrides && n < 250; k++) ov[n++] = opt->overrides[k];
+        char set_value[400], set_root[ELBOW_PATH_MAX + 140], set_name[200];
+        snprintf(set_value, sizeof set_value, "%s=%s", sw->key, sw->values[v]);
+        snprintf(set_root, sizeof set_root, "output.root=%s", tmp);
+        snprintf(set_name, sizeof set_name, "output.name=%.60s_%.60s", leaf, sw->values[v]);
+        ov[n++] = "sweep=null";
+        ov[n++] = set_value;
+        ov[n++] = set_root;
+        ov[n++] = set_name;
+        RunOptions sub = *opt;
+        sub.overrides = ov;
+        sub.noverrides = n;
+        sub.quiet = 1;
+        RunResult r;
+        if (!opt->quiet) printf("elbowsim: sweep %s = %s ...\n", sw->key, sw->values[v]);
+        rc = run_single(&sub, &r, err);
+        if (rc) break;
+        fprintf(csv, "%s,%.6f,%.6f,%.6f,%.6g", sw->values[v], RAD2DEG(r.final_flexion), RAD2DEG(r.final_elevation),
+                RAD2DEG(r.final_pronation), RAD2DEG(r.final_flexion_rate));
+        for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) fprintf(csv, ",%.6f", r.final_tension[i]);
+        fputc('\n', csv);
+        res->steps += r.steps;
+        res->wall_seconds += r.wall_seconds;
+    }
+    if (fclose(csv) && !rc) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed", path);
+    if (rc) {
+        char failed[ELBOW_PATH_MAX + 100];
+        snprintf(failed, sizeof failed, "%s.failed", dir);
+        output_remove_tree(failed);
+        if (rename(tmp, failed) == 0) snprintf(res->out_dir, sizeof res->out_dir, "%s", failed);
+        return rc;
+    }
+    ElbowError perr = {0, ""};
+    if (plot_sweep(tmp, &perr)) fprintf(stderr, "elbowsim: warning: sweep plots: %s\n", perr.msg);
+    output_remove_tree(dir);
+    if (rename(tmp, dir))
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "cannot move %s to %s: %s", tmp, dir, strerror(errno));
+    snprintf(res->out_dir, sizeof res->out_dir, "%s", dir);
+    if (!opt->quiet) printf("elbowsim: sweep of %d runs done; outputs: %s/ (sweep.csv, sweep_*.png, one folder per value)\n",
+                            sw->nvalues, dir);
+    return 0;
+}
+
 int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
+    memset(res, 0, sizeof *res);
+    if (opt->write_output) {
+        /* a scene with a sweep: runs it once per value */
+        ElbowModel *m = calloc(1, sizeof *m);
+        if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+        model_init(m);
+        int rc = scene_load(opt->scene_path, opt->overrides, opt->noverrides, m, err);
+        if (!rc && m->sweep.nvalues > 0) rc = run_sweep(opt, m, res, err);
+        else if (!rc) rc = -1;
+        model_free(m);
+        free(m);
+        if (rc != -1) return rc;
+        memset(err, 0, sizeof *err);
+    }
+    return run_single(opt, res, err);
+}
+
+static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err) {
     memset(res, 0, sizeof *res);
     double t_setup = run_now_seconds();
     ElbowModel *m = calloc(1, sizeof *m);
@@ -188,6 +284,9 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
     res->sim_time = s->time;
     res->final_flexion = s->flexion;
     res->final_pronation = s->pronation;
+    res->final_elevation = s->forearm_elevation;
+    res->final_flexion_rate = s->flexion_rate;
+    for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) res->final_tension[i] = s->muscle[i].tension;
     if (opt->write_output) {
         RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step, frame};
         if (output_finish(&out, m, s, &sum, opt->force, err) == 0)

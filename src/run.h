@@ -18,6 +18,8 @@ typedef struct {
     int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
 } RunOptions;
 
+#define RUN_MAX_REPORTED_MUSCLES 64
+
 typedef struct {
     char out_dir[ELBOW_PATH_MAX + 160]; /* where the run folder ended up ("" if none) */
     long steps;
@@ -25,6 +27,9 @@ typedef struct {
     double setup_seconds;         /* parse + meshes + ODE build */
     double wall_seconds;          /* step loop */
     double final_flexion, final_pronation; /* [rad] */
+    double final_elevation;       /* [rad] forearm above the horizontal at the end */
+    double final_flexion_rate;    /* [rad/s] */
+    double final_tension[RUN_MAX_REPORTED_MUSCLES]; /* [N] muscle tensions at the end */
     double max_residual;          /* [m] worst of eqs. 3-5 over the run */
     double max_axial;             /* [rad] worst |eq. 6| over the run */
     long frames;                  /* PNG frames written */

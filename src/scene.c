@@ -1030,6 +1030,36 @@ static int read_render(Walk *w, ElbowModel *m, SNode *root) {
     return 0;
 }
 
+static int read_sweep(Walk *w, ElbowModel *m, SNode *root) {
+    static const char *const keys[] = {"key", "values"};
+    SNode *n;
+    if (get_map(w, root, "sweep", &n)) return w->err->code;
+    if (!n) return 0;
+    char saved[512];
+    push(w, "sweep", saved, sizeof saved);
+    if (CHECK_KEYS(w, n, keys)) return w->err->code;
+    int present;
+    if (get_string(w, n, "key", m->sweep.key, sizeof m->sweep.key, &present)) return w->err->code;
+    if (!present) return fail_at(w, n, "key", "missing required key: the dotted scene key to vary%s", "");
+    if (!strncmp(m->sweep.key, "sweep", 5) || !strncmp(m->sweep.key, "output", 6))
+        return fail_at(w, stree_get(n, "key"), "key", "the sweep cannot vary sweep.* or output.* keys%s", "");
+    SNode *v = take(n, "values");
+    if (!v || v->kind != SN_SEQ || stree_count(v) < 1 || stree_count(v) > ELBOW_MAX_SWEEP)
+        return fail_at(w, v ? v : n, "values", "expected a list of 1 to 64 values%s", "");
+    int k = 0;
+    for (SNode *c = v->child; c; c = c->next, k++) {
+        char key[32];
+        snprintf(key, sizeof key, "values[%d]", k);
+        if (c->kind != SN_SCALAR || !valid_name(c->text))
+            return fail_at(w, c, key, "expected a plain value (letters, digits, '.', '-', '_'), got %s",
+                           c->kind == SN_SCALAR ? c->text : kind_name(c));
+        snprintf(m->sweep.values[k], sizeof m->sweep.values[k], "%s", c->text);
+    }
+    m->sweep.nvalues = k;
+    pop(w, saved);
+    return 0;
+}
+
 /* checks that make sense only once everything is read */
 static int cross_checks(Walk *w, ElbowModel *m, SNode *root) {
     ExperimentDef *x = &m->experiment;
@@ -1058,7 +1088,7 @@ static int cross_checks(Walk *w, ElbowModel *m, SNode *root) {
 }
 
 int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowError *err) {
-    static const char *const rkeys[] = {"model", "experiment", "output", "render"};
+    static const char *const rkeys[] = {"model", "experiment", "output", "render", "sweep"};
     static const char *const mkeys[] = {"bodies", "elbow", "neurons", "muscle_defaults", "muscles"};
     Walk w;
     memset(&w, 0, sizeof w);
@@ -1084,6 +1114,7 @@ int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowErr
     if (read_experiment(&w, m, root)) return err->code;
     if (read_output(&w, m, root)) return err->code;
     if (read_render(&w, m, root)) return err->code;
+    if (read_sweep(&w, m, root)) return err->code;
     if (cross_checks(&w, m, root)) return err->code;
     if (!m->output.name[0]) {
         const char *base = strrchr(scene_path, '/');
