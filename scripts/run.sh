@@ -5,6 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
-scene="${1:-scenes/default.yaml}"
+scene="${1:-scenes/biceps_impulse.yaml}"
 shift || true
 exec build/elbowsim run "$scene" --force "$@"

@@ -2,8 +2,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "errors.h"
+#include "plot.h"
 #include "run.h"
 
 #define MAX_OVERRIDES 256
@@ -13,6 +15,7 @@ static void usage(FILE *f) {
             "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
+            "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
             "       elbowsim --version | --help\n"
             "\n"
             "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
@@ -22,6 +25,7 @@ static void usage(FILE *f) {
             "  --force replace an existing run folder of the same name\n"
             "  --frames render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)\n"
             "  --video also assemble frames.mp4 with ffmpeg, if installed\n"
+            "  --no-plots skip the PNG figures (made by default next to timeseries.csv)\n"
             "\n"
             "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
             "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
@@ -41,6 +45,31 @@ int main(int argc, char **argv) {
         printf("elbowsim %s\n", ELBOW_VERSION);
         return 0;
     }
+    if (!strcmp(cmd, "plot")) {
+        if (argc != 3 || argv[2][0] == '-') {
+            fprintf(stderr, "elbowsim: usage: elbowsim plot <run-folder>\n");
+            return ELBOW_EXIT_USAGE;
+        }
+        ElbowError perr = {0, ""};
+        PlotFiles made;
+        memset(&made, 0, sizeof made);
+        struct stat st;
+        int rc = 0;
+        if (stat(argv[2], &st) == 0 && !S_ISDIR(st.st_mode)) rc = elbow_fail(&perr, ELBOW_EXIT_USAGE, "%s is not a run folder", argv[2]);
+        else {
+            /* a sweep folder has sweep.csv; a run folder timeseries.csv */
+            char sweep[4096];
+            snprintf(sweep, sizeof sweep, "%s/sweep.csv", argv[2]);
+            if (stat(sweep, &st) == 0) rc = plot_sweep_files(argv[2], &made, &perr);
+            else rc = plot_run_files(argv[2], &made, &perr);
+        }
+        if (rc) {
+            fprintf(stderr, "elbowsim: error: %s\n", perr.msg);
+            return rc;
+        }
+        for (int i = 0; i < made.n; i++) printf("%s/%s\n", argv[2], made.name[i]);
+        return 0;
+    }
     if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);
@@ -48,7 +77,7 @@ int main(int argc, char **argv) {
     }
     const char *scene = NULL;
     const char *overrides[MAX_OVERRIDES];
-    int noverrides = 0, force = 0, quiet = 0, coordinate = 0, frames = 0, video = 0;
+    int noverrides = 0, force = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -78,6 +107,8 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--no-plots")) {
+            plots = 0;
         } else if (!strcmp(a, "--frames")) {
             frames = 1;
         } else if (!strcmp(a, "--video")) {
@@ -127,7 +158,7 @@ int main(int argc, char **argv) {
         return rc;
     }
     run_install_signal_handlers();
-    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video};
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
     if (rc) {

@@ -289,10 +289,14 @@ static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err) {
     for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) res->final_tension[i] = s->muscle[i].tension;
     if (opt->write_output) {
         RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step, frame};
-        if (output_finish(&out, m, s, &sum, opt->force, err) == 0)
-            snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
-        else
-            snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
+        int frc = output_finish(&out, m, s, &sum, opt->force, err);
+        snprintf(res->out_dir, sizeof res->out_dir, "%s", out.done_dir);
+        /* figures next to the CSV (also for failed or interrupted runs: they show why) */
+        if (frc == 0 && opt->plots) {
+            ElbowError perr = {0, ""};
+            if (plot_run(out.done_dir, &perr) && !opt->quiet)
+                fprintf(stderr, "elbowsim: warning: plots: %s\n", perr.msg);
+        }
     }
     if (err->code == 0) {
         if (strcmp(status, "failed") == 0) elbow_fail(err, ELBOW_EXIT_SIM_FAULT, "simulation failed: %s", message);
@@ -305,8 +309,8 @@ static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err) {
         printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
                RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
         if (res->out_dir[0])
-            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s)\n", res->out_dir,
-                   frame ? ", frames/" : "");
+            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
+                   opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "");
         if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     sim_destroy(s);

@@ -16,6 +16,7 @@ typedef struct {
     int write_output;             /* 0 = simulate only (tests, benchmarks) */
     int frames;                   /* 1 = render PNG frames even if render.enabled is false */
     int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
+    int plots;                    /* 1 = PNG figures of the run next to its CSV */
 } RunOptions;
 
 #define RUN_MAX_REPORTED_MUSCLES 64
