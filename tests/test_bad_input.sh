@@ -49,6 +49,16 @@ err=$("$elbowsim" run scenes/bare_model.yaml --quiet --set experiment.duration=0
 if [ "$rc" != 7 ] || [[ "$err" != *"pass --force"* ]]; then echo "FAIL existing folder: rc $rc: $err"; fail=$((fail+1)); else echo "ok   existing folder refused: $err" | cut -c1-160; fi
 "$elbowsim" run scenes/bare_model.yaml --quiet --force --set experiment.duration=0.01 --set "output.root=$root" || { echo "FAIL --force"; fail=$((fail+1)); }
 [ -f "$root/bare_model/metadata.yaml" ] && grep -q "status: complete" "$root/bare_model/metadata.yaml" || { echo "FAIL --force did not leave a complete run"; fail=$((fail+1)); }
+# a millimetre mesh declared in metres: warned about, with the body and the size
+n=$((n + 1))
+err=$("$elbowsim" check scenes/bare_model.yaml --set model.bodies.ulna.mesh=../meshes/ulna.obj --set model.bodies.ulna.scale=1000 2>&1); rc=$?
+if [ "$rc" = 0 ] && [[ "$err" == *"warning: body 'ulna': mesh is 263 m long: implausible for a bone; is the mesh in millimetres?"* ]]; then
+  echo "ok   implausible size warned: $err" | cut -c1-160
+else echo "FAIL implausible size: rc $rc: $err"; fail=$((fail+1)); fi
+n=$((n + 1))
+err=$("$elbowsim" check scenes/bare_model.yaml --set model.bodies.ulna.mass=null --set model.bodies.ulna.com=null --set model.bodies.ulna.inertia=null \
+  --set model.bodies.ulna.mesh=../meshes/tetra_inverted.obj --set model.bodies.ulna.density=20000 2>&1); rc=$?
+[ "$rc" = 4 ] && echo "ok   null removes keys; inverted mesh via --set: exit 4" || { echo "FAIL --set null/mesh: rc $rc: $err"; fail=$((fail+1)); }
 # an unwritable output root
 n=$((n + 1))
 err=$("$elbowsim" run scenes/bare_model.yaml --quiet --set experiment.duration=0.01 --set "output.root=/proc/elbow_no" 2>&1); rc=$?
