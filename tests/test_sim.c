@@ -8,6 +8,7 @@
  *          U
  */
 #include <stdlib.h>
+#include <string.h>
 
 #include "run.h"
 #include "sim.h"
@@ -434,7 +435,88 @@ static int test_limits_and_locks(void) {
     return 0;
 }
 
-TEST_MAIN(test_gravity_sign, test_pronation_sign, test_two_dof_ball_amotor, test_two_dof_hinge,
+/* load profiles: constant, step, ramp, table (linear interpolation, held flat) */
+static int test_load_profiles(void) {
+    double t4[8] = {1.0, 0, 0, 10, 2.0, 0, 0, 30};
+    LoadDef l;
+    memset(&l, 0, sizeof l);
+    v3_set(l.force, 0, -20, 0);
+    double f[3];
+    l.profile = LOAD_STEP;
+    l.start = 1.0;
+    l.end = 2.0;
+    sim_load_at(&l, 0.99, f);
+    ENSURE(f[1] == 0);
+    sim_load_at(&l, 1.0, f);
+    ENSURE(f[1] == -20);
+    sim_load_at(&l, 2.0, f);
+    ENSURE(f[1] == 0);
+    l.profile = LOAD_RAMP;
+    l.ramp_time = 0.5;
+    sim_load_at(&l, 1.25, f);
+    ENSURE_NEAR(f[1], -10, 1e-12);
+    sim_load_at(&l, 1.75, f);
+    ENSURE_NEAR(f[1], -20, 1e-12);
+    l.profile = LOAD_TABLE;
+    l.start = 0;
+    l.end = INFINITY;
+    l.ntable = 2;
+    l.table = t4;
+    sim_load_at(&l, 0.5, f);
+    ENSURE_NEAR(f[2], 10, 1e-12);
+    sim_load_at(&l, 1.5, f);
+    ENSURE_NEAR(f[2], 20, 1e-12);
+    sim_load_at(&l, 9.0, f);
+    ENSURE_NEAR(f[2], 30, 1e-12);
+    /* stimuli use the same rules */
+    StimulusDef st;
+    memset(&st, 0, sizeof st);
+    st.amplitude = 27;
+    st.start = 0;
+    st.end = 5;
+    st.profile = LOAD_RAMP;
+    st.ramp_time = 2;
+    ENSURE_NEAR(stimulus_current(&st, 1.0), 13.5, 1e-12);
+    ENSURE_NEAR(stimulus_current(&st, 4.0), 27, 1e-12);
+    ENSURE(stimulus_current(&st, 5.0) == 0);
+    return 0;
+}
+
+/* the default model's segments: forearm + hand 1.5-1.7 kg, humerus about 0.30 m, ulna 0.26,
+ * radius 0.24 (shipped meshes) */
+static int test_default_model_segments(void) {
+    if (load("scenes/elbow.yaml", NULL, 0)) return 1;
+    const ElbowModel *m = &g_model;
+    double forearm = 0;
+    for (int i = 0; i < m->nbodies; i++)
+        if (i != m->elbow.humerus) forearm += m->own_mass[i].mass;
+    printf("  forearm + hand %.4f kg\n", forearm);
+    ENSURE(forearm >= 1.5 && forearm <= 1.7);
+    const struct { const char *name; double len; } bones[] = {{"humerus", 0.30}, {"ulna", 0.26}, {"radius", 0.24}};
+    for (int k = 0; k < 3; k++) {
+        int b = model_find_body(m, bones[k].name);
+        ENSURE(b >= 0);
+        double len = m->meshes[b].bbox_max[1] - m->meshes[b].bbox_min[1];
+        printf("  %s %.3f m\n", bones[k].name, len);
+        ENSURE_NEAR(len, bones[k].len, 0.015);
+    }
+    ENSURE(m->nmuscles == 9);
+    /* one neuron can drive several muscles: both biceps on one neuron */
+    const char *sets[] = {"model.muscles.biceps_ulna.neuron=biceps_radius_mn", "experiment.lock.flexion_deg=90",
+                          "experiment.stimuli.s.neuron=biceps_radius_mn", "experiment.stimuli.s.amplitude_nA=27"};
+    if (load("scenes/elbow.yaml", sets, 4)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    for (int i = 0; i < 500; i++) ENSURE(sim_step(s) == 0);
+    int a = model_find_muscle(&g_model, "biceps_radius"), b = model_find_muscle(&g_model, "biceps_ulna");
+    ENSURE(s->muscle[a].voltage == s->muscle[b].voltage);
+    ENSURE(s->muscle[a].voltage > -0.09);
+    sim_destroy(s);
+    return 0;
+}
+
+TEST_MAIN(test_load_profiles, test_default_model_segments, test_gravity_sign, test_pronation_sign, test_two_dof_ball_amotor, test_two_dof_hinge,
           test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
           test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
           test_determinism)
