@@ -28,7 +28,12 @@ grep -q "^status: complete" "$root/a/metadata.yaml" && ok "metadata says complet
 "$elbowsim" run scenes/biceps_impulse.yaml --quiet --set "output.root=$root" --set output.name=long \
   --set experiment.duration=100000 --set experiment.timestep=0.0001 &
 pid=$!
-sleep 1.5
+# wait until it is stepping (its temporary folder has rows), however slow the build
+for i in $(seq 1 200); do
+  f=$(ls "$root"/.long.tmp-*/timeseries.csv 2>/dev/null | head -1)
+  [ -n "$f" ] && [ "$(stat -c %s "$f")" -gt 100000 ] && break
+  sleep 0.1
+done
 kill -INT "$pid"
 wait "$pid"; rc=$?
 if [ "$rc" = 130 ] && [ -d "$root/long.interrupted" ] && [ ! -e "$root/long" ] &&
@@ -39,7 +44,8 @@ else bad "SIGINT: rc $rc; $(ls -a "$root")"; fi
 "$elbowsim" run scenes/biceps_impulse.yaml --quiet --set "output.root=$root" --set output.name=term \
   --set experiment.duration=100000 --set experiment.timestep=0.0001 &
 pid=$!
-sleep 1
+for i in $(seq 1 200); do ls "$root"/.term.tmp-* >/dev/null 2>&1 && break; sleep 0.1; done
+sleep 0.5
 kill -TERM "$pid"
 wait "$pid"; rc=$?
 if [ "$rc" = 130 ] && grep -q "^status: interrupted" "$root/term.interrupted/metadata.yaml"; then ok "SIGTERM: marked interrupted"; else bad "SIGTERM: rc $rc"; fi
