@@ -444,6 +444,33 @@ static int read_elbow(Walk *w, ElbowModel *m, SNode *model) {
     return 0;
 }
 
+/* a time table [[t, v1, ..., v_{ncols-1}], ...] with strictly increasing t; owned copy */
+static int read_table(Walk *w, SNode *tab, const SNode *parent, int ncols, Range value_range,
+                      const char *row_hint, int *nrows, double **out) {
+    if (!tab || tab->kind != SN_SEQ || stree_count(tab) < 1)
+        return fail_at(w, tab ? tab : parent, "table", "profile table needs table: %s", row_hint);
+    int n = stree_count(tab);
+    double *t = calloc((size_t)n * (size_t)ncols, sizeof(double));
+    if (!t) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+    *out = t; /* owned by the model from here, freed by model_free even on error */
+    *nrows = n;
+    int r = 0;
+    for (SNode *row = tab->child; row; row = row->next, r++) {
+        char rk[64];
+        snprintf(rk, sizeof rk, "table[%d]", r);
+        if (row->kind != SN_SEQ || stree_count(row) != ncols)
+            return fail_at(w, row, rk, "expected a row %s", row_hint);
+        int k = 0;
+        for (SNode *v = row->child; v; v = v->next, k++) {
+            Range rr = k == 0 ? (Range){0, 1e6, 0, 0, "s"} : value_range;
+            if (scalar_number(w, v, rk, &rr, &t[r * ncols + k])) return w->err->code;
+        }
+        if (r > 0 && !(t[r * ncols] > t[(r - 1) * ncols]))
+            return fail_at(w, row, rk, "table times must increase strictly%s", "");
+    }
+    return 0;
+}
+
 static int read_stimuli(Walk *w, ElbowModel *m, SNode *exp);
 
 static int read_loads(Walk *w, ElbowModel *m, SNode *exp) {
@@ -493,25 +520,9 @@ static int read_loads(Walk *w, ElbowModel *m, SNode *exp) {
         if (l->profile == LOAD_RAMP && l->ramp_time <= 0)
             return fail_at(w, c, "ramp_time", "profile ramp needs ramp_time > 0 [s]%s", "");
         if (l->profile == LOAD_TABLE) {
-            if (!tab || tab->kind != SN_SEQ || stree_count(tab) < 1)
-                return fail_at(w, tab ? tab : c, "table", "profile table needs table: [[t, fx, fy, fz], ...] with t in s and force in N%s", "");
-            l->ntable = stree_count(tab);
-            l->table = calloc((size_t)l->ntable * 4, sizeof(double));
-            if (!l->table) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
-            int r = 0;
-            for (SNode *row = tab->child; row; row = row->next, r++) {
-                char rk[64];
-                snprintf(rk, sizeof rk, "table[%d]", r);
-                if (row->kind != SN_SEQ || stree_count(row) != 4)
-                    return fail_at(w, row, rk, "expected a row [t, fx, fy, fz] (s, N), got %s", kind_name(row));
-                int k = 0;
-                for (SNode *v = row->child; v; v = v->next, k++) {
-                    Range rr = k == 0 ? (Range){0, 1e6, 0, 0, "s"} : (Range){-1e5, 1e5, 0, 0, "N"};
-                    if (scalar_number(w, v, rk, &rr, &l->table[r * 4 + k])) return w->err->code;
-                }
-                if (r > 0 && !(l->table[r * 4] > l->table[(r - 1) * 4]))
-                    return fail_at(w, row, rk, "table times must increase strictly%s", "");
-            }
+            if (read_table(w, tab, c, 4, (Range){-1e5, 1e5, 0, 0, "N"}, "[[t, fx, fy, fz], ...] (s, N, world frame)",
+                           &l->ntable, &l->table))
+                return w->err->code;
         } else if (tab) {
             return fail_at(w, tab, "table", "table is only used with profile: table%s", "");
         } else if (!has_force && !has_weight) {
@@ -943,25 +954,8 @@ static int read_stimuli(Walk *w, ElbowModel *m, SNode *exp) {
         if (d->profile == LOAD_RAMP && d->ramp_time <= 0) return fail_at(w, c, "ramp_time", "profile ramp needs ramp_time > 0 [s]%s", "");
         SNode *tab = take(c, "table");
         if (d->profile == LOAD_TABLE) {
-            if (!tab || tab->kind != SN_SEQ || stree_count(tab) < 1)
-                return fail_at(w, tab ? tab : c, "table", "profile table needs table: [[t, I], ...] with t in s and I in nA%s", "");
-            d->ntable = stree_count(tab);
-            d->table = calloc((size_t)d->ntable * 2, sizeof(double));
-            if (!d->table) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
-            int r = 0;
-            for (SNode *row = tab->child; row; row = row->next, r++) {
-                char rk[64];
-                snprintf(rk, sizeof rk, "table[%d]", r);
-                if (row->kind != SN_SEQ || stree_count(row) != 2)
-                    return fail_at(w, row, rk, "expected a row [t, I] (s, nA), got %s", kind_name(row));
-                int k = 0;
-                for (SNode *v = row->child; v; v = v->next, k++) {
-                    Range rr = k == 0 ? (Range){0, 1e6, 0, 0, "s"} : (Range){-1e4, 1e4, 0, 0, "nA"};
-                    if (scalar_number(w, v, rk, &rr, &d->table[r * 2 + k])) return w->err->code;
-                }
-                if (r > 0 && !(d->table[r * 2] > d->table[(r - 1) * 2]))
-                    return fail_at(w, row, rk, "table times must increase strictly%s", "");
-            }
+            if (read_table(w, tab, c, 2, (Range){-1e4, 1e4, 0, 0, "nA"}, "[[t, I], ...] (s, nA)", &d->ntable, &d->table))
+                return w->err->code;
         } else if (tab) {
             return fail_at(w, tab, "table", "table is only used with profile: table%s", "");
         }

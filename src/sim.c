@@ -504,25 +504,46 @@ void sim_humerus_reaction(const SimState *s, double force[3], double moment[3]) 
 
 /* ------------------------------------------------------------------ step --- */
 
-void sim_load_at(const LoadDef *l, double t, double out[3]) {
-    double k = 0.0;
-    if (l->profile == LOAD_TABLE) {
-        if (t < l->start || t >= l->end) { v3_set(out, 0, 0, 0); return; }
-        const double *T = l->table;
-        int n = l->ntable;
-        if (t <= T[0]) { v3_set(out, T[1], T[2], T[3]); return; }
-        if (t >= T[(n - 1) * 4]) { v3_set(out, T[(n - 1) * 4 + 1], T[(n - 1) * 4 + 2], T[(n - 1) * 4 + 3]); return; }
-        int i = 0;
-        while (i + 1 < n && T[(i + 1) * 4] <= t) i++;
-        double a = (t - T[i * 4]) / (T[(i + 1) * 4] - T[i * 4]);
-        for (int c = 0; c < 3; c++) out[c] = T[i * 4 + 1 + c] + a * (T[(i + 1) * 4 + 1 + c] - T[i * 4 + 1 + c]);
+/* linear interpolation in a time table of rows [t, v1 .. v_{ncols-1}], held flat outside */
+static void table_at(const double *T, int n, int ncols, double t, double *out) {
+    int i = 0;
+    if (t <= T[0]) i = -1;
+    else if (t >= T[(n - 1) * ncols]) i = n - 1;
+    else
+        while (i + 1 < n && T[(i + 1) * ncols] <= t) i++;
+    if (i < 0 || i == n - 1) {
+        const double *row = &T[(i < 0 ? 0 : i) * ncols];
+        for (int c = 1; c < ncols; c++) out[c - 1] = row[c];
         return;
     }
-    if (t >= l->start && t < l->end) {
-        k = 1.0;
-        if (l->profile == LOAD_RAMP) k = fmin(1.0, (t - l->start) / l->ramp_time);
+    const double *a = &T[i * ncols], *b = &T[(i + 1) * ncols];
+    double f = (t - a[0]) / (b[0] - a[0]);
+    for (int c = 1; c < ncols; c++) out[c - 1] = a[c] + f * (b[c] - a[c]);
+}
+
+/* 0..1 envelope of a constant/step/ramp profile active in [start, end) */
+static double profile_gain(LoadProfile profile, double start, double end, double ramp_time, double t) {
+    if (t < start || t >= end) return 0.0;
+    if (profile == LOAD_RAMP) return fmin(1.0, (t - start) / ramp_time);
+    return 1.0;
+}
+
+void sim_load_at(const LoadDef *l, double t, double out[3]) {
+    if (l->profile == LOAD_TABLE) {
+        if (t < l->start || t >= l->end) v3_set(out, 0, 0, 0);
+        else table_at(l->table, l->ntable, 4, t, out);
+        return;
     }
-    v3_scale(out, l->force, k);
+    v3_scale(out, l->force, profile_gain(l->profile, l->start, l->end, l->ramp_time, t));
+}
+
+double stimulus_current(const StimulusDef *st, double t) {
+    if (st->profile == LOAD_TABLE) {
+        double i = 0.0;
+        if (t >= st->start && t < st->end) table_at(st->table, st->ntable, 2, t, &i);
+        return i;
+    }
+    return st->amplitude * profile_gain(st->profile, st->start, st->end, st->ramp_time, t);
 }
 
 /* power = sum F . v over forces applied this step, accumulated into work_in */
@@ -618,23 +639,6 @@ double muscle_excitation(const MuscleDef *md, double voltage) {
     double span = md->neuron_full_mV - md->neuron_zero_mV;
     double u = span != 0 ? (1000.0 * voltage - md->neuron_zero_mV) / span : 0.0;
     return fmin(1.0, fmax(0.0, u));
-}
-
-double stimulus_current(const StimulusDef *st, double t) {
-    if (st->profile == LOAD_TABLE) {
-        const double *T = st->table;
-        int n = st->ntable;
-        if (t < st->start || t >= st->end) return 0.0;
-        if (t <= T[0]) return T[1];
-        if (t >= T[(n - 1) * 2]) return T[(n - 1) * 2 + 1];
-        int i = 0;
-        while (i + 1 < n && T[(i + 1) * 2] <= t) i++;
-        double a = (t - T[i * 2]) / (T[(i + 1) * 2] - T[i * 2]);
-        return T[i * 2 + 1] + a * (T[(i + 1) * 2 + 1] - T[i * 2 + 1]);
-    }
-    if (t < st->start || t >= st->end) return 0.0;
-    if (st->profile == LOAD_RAMP) return st->amplitude * fmin(1.0, (t - st->start) / st->ramp_time);
-    return st->amplitude;
 }
 
 /* geometry + force law + application for every muscle. Returns the power of this step's
