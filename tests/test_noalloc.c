@@ -1,0 +1,261 @@
+/* test_noalloc: the step loop and the CSV writer must not allocate (issue #6).
+ *
+ * The test executable defines malloc/calloc/realloc/free (and the aligned variants) itself,
+ * forwarding to glibc's __libc_* entry points. Executable symbols win over libc's for every
+ * caller in the process (elbow_core is linked in statically; ODE, libc's stdio and the other
+ * shared libraries reach these through the PLT), so while `g_counting` is set every heap call
+ * anywhere in the process is counted, including the ones inside dWorldStep.
+ *
+ * Checks:
+ *   counter_works      positive control: a malloc/calloc/realloc/free while counting is seen
+ *   step_no_alloc      nine-muscle model (scenes/elbow.yaml) with a 27 nA stimulus on the
+ *                      biceps_radius neuron: after 50 warm-up steps, 2000 sim_step calls
+ *                      allocate nothing (ODE's dWorldStep included: its step arena is kept
+ *                      between steps by the default reservation policy)
+ *   stages_no_alloc    the same with ODE excluded: our stages alone (path_update,
+ *                      linear_hill_step, path_apply_tension, neuron_step, sim_measure), so a
+ *                      regression is pinned on our code or on ODE
+ *   output_row_no_alloc 1000 output_row calls allocate nothing
+ *
+ * Under AddressSanitizer (ELBOW_SANITIZE) the test is compiled as a stub that only reports
+ * it was skipped, because ASan's allocator must not be interposed. */
+#define _GNU_SOURCE
+#include <stdio.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+/* AddressSanitizer owns malloc and free: interposing them here would break it. The
+ * allocation counts are the same with and without sanitizers, so this build only skips. */
+int main(void) {
+    printf("test_noalloc: skipped under AddressSanitizer (it replaces malloc itself)\n");
+    return 0;
+}
+#else
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "output.h"
+#include "path.h"
+#include "run.h"
+#include "sim.h"
+#include "test.h"
+
+/* ----------------------------------------------------------- interposition --- */
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void __libc_free(void *);
+extern void *__libc_memalign(size_t, size_t);
+
+static volatile int g_counting;
+static volatile long g_mallocs, g_callocs, g_reallocs, g_frees, g_aligned;
+
+void *malloc(size_t n) {
+    if (g_counting) g_mallocs++;
+    return __libc_malloc(n);
+}
+void *calloc(size_t k, size_t n) {
+    if (g_counting) g_callocs++;
+    return __libc_calloc(k, n);
+}
+void *realloc(void *p, size_t n) {
+    if (g_counting) g_reallocs++;
+    return __libc_realloc(p, n);
+}
+void free(void *p) {
+    if (g_counting && p) g_frees++;
+    __libc_free(p);
+}
+/* aligned allocations (C++ operator new with alignment, posix_memalign users) */
+void *memalign(size_t a, size_t n);
+void *memalign(size_t a, size_t n) {
+    if (g_counting) g_aligned++;
+    return __libc_memalign(a, n);
+}
+void *aligned_alloc(size_t a, size_t n) {
+    if (g_counting) g_aligned++;
+    return __libc_memalign(a, n);
+}
+int posix_memalign(void **out, size_t a, size_t n) {
+    if (g_counting) g_aligned++;
+    void *p = __libc_memalign(a, n);
+    if (!p) return 12; /* ENOMEM */
+    *out = p;
+    return 0;
+}
+
+static void count_start(void) {
+    g_mallocs = g_callocs = g_reallocs = g_frees = g_aligned = 0;
+    g_counting = 1;
+}
+static long count_stop(void) {
+    g_counting = 0;
+    return g_mallocs + g_callocs + g_reallocs + g_frees + g_aligned;
+}
+static void count_report(const char *what) {
+    fprintf(stderr, "  %s: malloc %ld, calloc %ld, realloc %ld, free %ld, aligned %ld\n", what, g_mallocs,
+            g_callocs, g_reallocs, g_frees, g_aligned);
+}
+
+/* ------------------------------------------------------------------ model --- */
+
+static const char *const k_overrides[] = {
+    "experiment.stimuli.s.neuron=biceps_radius_mn",
+    "experiment.stimuli.s.amplitude_nA=27",
+};
+
+static ElbowModel *load_elbow(void) {
+    ElbowModel *m = calloc(1, sizeof *m);
+    ElbowError err = {0, ""};
+    if (!m) return NULL;
+    if (run_load_model("scenes/elbow.yaml", k_overrides, 2, m, &err)) {
+        fprintf(stderr, "  run_load_model: %s\n", err.msg);
+        model_free(m);
+        free(m);
+        return NULL;
+    }
+    return m;
+}
+
+static void unload(ElbowModel *m, SimState *s) {
+    sim_destroy(s);
+    if (m) model_free(m);
+    free(m);
+}
+
+/* ------------------------------------------------------------------ tests --- */
+
+static int counter_works(void) {
+    /* through volatile pointers, so the compiler cannot elide the pairs */
+    void *(*volatile mp)(size_t) = malloc;
+    void *(*volatile cp)(size_t, size_t) = calloc;
+    void *(*volatile rp)(void *, size_t) = realloc;
+    void (*volatile fp)(void *) = free;
+    count_start();
+    void *a = mp(64);
+    void *b = cp(4, 16);
+    a = rp(a, 4096);
+    fp(a);
+    fp(b);
+    long n = count_stop();
+    ENSURE(a && b);
+    ENSURE(g_mallocs == 1 && g_callocs == 1 && g_reallocs == 1 && g_frees == 2);
+    ENSURE(n == 5);
+    /* and an allocation from inside a shared library (libc's strdup) is seen too */
+    char *(*volatile dp)(const char *) = strdup;
+    count_start();
+    char *c = dp("elbow");
+    n = count_stop();
+    fp(c);
+    ENSURE(n >= 1);
+    return 0;
+}
+
+static int step_no_alloc(void) {
+    ElbowModel *m = load_elbow();
+    ENSURE(m);
+    ENSURE(m->nmuscles == 9);
+    ENSURE(m->nstimuli == 1);
+    ElbowError err = {0, ""};
+    /* second positive control: ODE's own allocations (libode.so calling malloc) are seen */
+    count_start();
+    SimState *s = sim_create(m, &err);
+    long n_create = count_stop();
+    count_report("sim_create");
+    ENSURE(s);
+    ENSURE(n_create > 3);
+    count_start();
+    ENSURE(sim_step(s) == 0); /* ODE sizes its step arena on the first step */
+    count_stop();
+    count_report("first sim_step");
+    for (int k = 1; k < 50; k++) ENSURE(sim_step(s) == 0);
+    count_start();
+    int rc = 0;
+    for (int k = 0; k < 2000 && rc == 0; k++) rc = sim_step(s);
+    long n = count_stop();
+    count_report("2000 sim_step");
+    double flex = s->flexion;
+    double tension = s->muscle[0].tension;
+    unload(m, s);
+    ENSURE(rc == 0);
+    ENSURE(n == 0);
+    /* the stimulus really drives the biceps (the loop did real work) */
+    ENSURE(tension > 1.0);
+    ENSURE(flex == flex);
+    return 0;
+}
+
+/* our stages alone, in sim_step's order, with dWorldStep outside the counted region */
+static int stages_no_alloc(void) {
+    ElbowModel *m = load_elbow();
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s);
+    for (int k = 0; k < 50; k++) ENSURE(sim_step(s) == 0);
+    const double dt = m->experiment.timestep;
+    long total = 0;
+    for (int k = 0; k < 2000; k++) {
+        count_start();
+        for (int i = 0; i < m->nmuscles; i++) {
+            MuscleState *ms = &s->muscle[i];
+            path_update(s, i);
+            double T = linear_hill_step(&ms->linear_hill_params, &ms->linear_hill, ms->length, ms->voltage, dt);
+            if (T > 0) path_apply_tension(s, i, T);
+        }
+        total += count_stop();
+        dWorldStep(s->world, dt); /* not counted */
+        s->step++;
+        s->time = (double)s->step * dt;
+        count_start();
+        for (int j = 0; j < m->nneurons; j++) {
+            double I = 0;
+            for (int q = 0; q < m->nstimuli; q++)
+                if (m->stimuli[q].neuron == j) I += stimulus_current(&m->stimuli[q], s->time);
+            neuron_step(&m->neurons[j].params, &s->neuron[j], I, dt);
+        }
+        for (int i = 0; i < m->nmuscles; i++)
+            if (m->muscles[i].neuron >= 0)
+                s->muscle[i].voltage = neuron_membrane_voltage(&m->neurons[m->muscles[i].neuron].params,
+                                                               &s->neuron[m->muscles[i].neuron]);
+        sim_measure(s);
+        total += count_stop();
+    }
+    unload(m, s);
+    ENSURE(total == 0);
+    return 0;
+}
+
+static int output_row_no_alloc(void) {
+    ElbowModel *m = load_elbow();
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s);
+    char root[128];
+    snprintf(root, sizeof root, "/tmp/elbow_test_noalloc_%ld", (long)getpid());
+    snprintf(m->output.root, sizeof m->output.root, "%s", root);
+    snprintf(m->output.name, sizeof m->output.name, "rows");
+    RunOutput out;
+    ENSURE(output_open(&out, m, s, 1, &err) == 0);
+    output_row(&out, s); /* first row outside the count */
+    for (int k = 0; k < 10; k++) ENSURE(sim_step(s) == 0);
+    count_start();
+    for (int k = 0; k < 1000; k++) output_row(&out, s);
+    long n = count_stop();
+    count_report("1000 output_row");
+    long rows = out.rows;
+    output_abort(&out);
+    output_remove_tree(root);
+    unload(m, s);
+    ENSURE(rows == 1001);
+    ENSURE(n == 0);
+    return 0;
+}
+
+TEST_MAIN(counter_works, step_no_alloc, stages_no_alloc, output_row_no_alloc)
+
+#endif /* __SANITIZE_ADDRESS__ */
