@@ -125,7 +125,8 @@ typedef struct {
     double axis[3];            /* unit axis, reference frame */
     double radius;             /* [m] */
     int after_point;           /* index of the path point before the wrapped segment */
-    int side;                  /* +1 / -1: wrap so that (p - axis) x tangent . axis has this sign */
+    int side;                  /* +1 / -1: the direction the path turns about the axis */
+    double e1[3], e2[3];       /* derived: unit vectors completing (e1, e2, axis), right-handed */
 } WrapCylinderDef;
 
 typedef struct {

@@ -34,34 +34,22 @@
 
 #define PATH_MAX_WRAP_TRAVEL (1.5 * ELBOW_PI)
 
-/* orthonormal basis (e1, e2, a) for a cylinder axis a (unit) */
-static void cyl_basis(const double a[3], double e1[3], double e2[3]) {
-    double t[3] = {1, 0, 0};
-    if (fabs(a[0]) > 0.9) v3_set(t, 0, 1, 0);
-    v3_madd(e1, t, a, -v3_dot(t, a));
-    v3_normalize(e1);
-    v3_cross(e2, a, e1);
-}
-
 /* world point -> cylinder coordinates (u, v along e1, e2; z along the axis) */
 static void to_cyl(const SimState *s, const WrapCylinderDef *w, const double x[3], double c[3]) {
     int r = model_body_root(s->model, w->body);
     const double *R = s->pose_R[r], *t = s->pose_t[r];
-    double d[3], p[3], e1[3], e2[3];
+    double d[3], p[3];
     v3_sub(d, x, t);
     m3_tmulv(p, R, d); /* reference frame of the wrap's body */
     v3_sub(p, p, w->center);
-    cyl_basis(w->axis, e1, e2);
-    c[0] = v3_dot(p, e1);
-    c[1] = v3_dot(p, e2);
+    c[0] = v3_dot(p, w->e1);
+    c[1] = v3_dot(p, w->e2);
     c[2] = v3_dot(p, w->axis);
 }
 
 /* cylinder coordinates -> reference frame of the wrap's body */
 static void from_cyl(const WrapCylinderDef *w, const double c[3], double p[3]) {
-    double e1[3], e2[3];
-    cyl_basis(w->axis, e1, e2);
-    for (int k = 0; k < 3; k++) p[k] = w->center[k] + c[0] * e1[k] + c[1] * e2[k] + c[2] * w->axis[k];
+    for (int k = 0; k < 3; k++) p[k] = w->center[k] + c[0] * w->e1[k] + c[1] * w->e2[k] + c[2] * w->axis[k];
 }
 
 typedef struct {
@@ -182,9 +170,10 @@ void path_update(SimState *s, int i) {
     for (int k = 0; k + 1 < n; k++) {
         jacobians(s, ms->point_body[k + 1], ms->point_world[k + 1], jf1, jp1);
         if (ms->wrapped[k]) {
+            v3_set(ms->unit[k], 0, 0, 0);
             L += arc_len[k];
         } else {
-            double u[3], dv[3], dj[3];
+            double *u = ms->unit[k], dv[3], dj[3];
             v3_sub(u, ms->point_world[k + 1], ms->point_world[k]);
             double len = v3_normalize(u);
             L += len;
@@ -213,10 +202,7 @@ void path_apply_tension(SimState *s, int i, double tension) {
     double u_prev[3] = {0, 0, 0};
     for (int k = 0; k < n; k++) {
         double u[3] = {0, 0, 0};
-        if (k + 1 < n && !ms->wrapped[k]) {
-            v3_sub(u, ms->point_world[k + 1], ms->point_world[k]);
-            v3_normalize(u);
-        }
+        if (k + 1 < n) v3_copy(u, ms->unit[k]); /* from path_update; 0 across an arc */
         double f[3];
         v3_sub(f, u, u_prev);
         v3_scale(f, f, tension);

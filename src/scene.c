@@ -839,6 +839,11 @@ static int read_wraps(Walk *w, const ElbowModel *m, const SNode *mn, MuscleDef *
         if (get_vec(w, c, "axis", 3, (Range){-1e3, 1e3, 0, 0, ""}, wd->axis, &present)) return w->err->code;
         if (!present) return fail_at(w, c, "axis", "missing required key: the axis direction [x, y, z]%s", "");
         if (v3_normalize(wd->axis) < 1e-9) return fail_at(w, stree_get(c, "axis"), "axis", "the axis must not be zero%s", "");
+        double t[3] = {1, 0, 0};
+        if (fabs(wd->axis[0]) > 0.9) v3_set(t, 0, 1, 0);
+        v3_madd(wd->e1, t, wd->axis, -v3_dot(t, wd->axis));
+        v3_normalize(wd->e1);
+        v3_cross(wd->e2, wd->axis, wd->e1);
         wd->radius = 0;
         if (get_number(w, c, "radius", (Range){0, 0.5, 1, 0, "m"}, &wd->radius)) return w->err->code;
         if (wd->radius <= 0) return fail_at(w, c, "radius", "missing required key: radius > 0 in m%s", "");

@@ -233,10 +233,8 @@ void sim_measure(SimState *s) {
     const ElbowModel *m = s->model;
     sim_cache_poses(s);
     const ElbowDef *d = &m->elbow;
-    double Rh[9], th[3], Ru[9], tu[3], Rr[9], tr[3], M[9], RT[9];
-    sim_body_pose(s, d->humerus, Rh, th);
-    sim_body_pose(s, d->ulna, Ru, tu);
-    sim_body_pose(s, d->radius, Rr, tr);
+    double M[9], RT[9];
+    const double *Rh = s->pose_R[d->humerus], *Ru = s->pose_R[d->ulna], *Rr = s->pose_R[d->radius];
     /* ulna relative to humerus, in the reference frame: M = Rh^T Ru */
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) RT[3 * i + j] = Rh[3 * j + i];
@@ -259,33 +257,27 @@ void sim_measure(SimState *s) {
     if (pr < -ELBOW_PI) pr += 2 * ELBOW_PI;
     s->pronation = pr;
     /* rates */
-    double fw[3], pw[3];
-    sim_flexion_axis_world(s, fw);
-    sim_pronation_axis_world(s, pw);
-    const dReal *wu = dBodyGetAngularVel(s->body[d->ulna]), *wr = dBodyGetAngularVel(s->body[d->radius]);
-    const dReal *wh = dBodyGetAngularVel(s->body[d->humerus]);
+    const double *fw = s->axis_flexion_w, *pw = s->axis_pronation_w;
+    const double *wu = s->pose_w[d->ulna], *wr = s->pose_w[d->radius], *wh = s->pose_w[d->humerus];
     double rel[3] = {wu[0] - wh[0], wu[1] - wh[1], wu[2] - wh[2]};
     s->flexion_rate = v3_dot(rel, fw);
     v3_set(rel, wr[0] - wu[0], wr[1] - wu[1], wr[2] - wu[2]);
     s->pronation_rate = v3_dot(rel, pw);
     /* residuals of eqs. 3-5: joint-point gaps */
     double a[3], c[3];
-    sim_point_world(s, d->radius, d->capitulum, a);
-    sim_point_world(s, d->humerus, d->capitulum, c);
-    s->residual_eq3 = v3_dist(a, c);
-    sim_point_world(s, d->ulna, d->trochlea, a);
-    sim_point_world(s, d->humerus, d->trochlea, c);
-    s->residual_eq4 = v3_dist(a, c);
-    sim_point_world(s, d->radius, d->druj, a);
-    sim_point_world(s, d->ulna, d->druj, c);
+    sim_cached_point(s, d->radius, d->capitulum, a, NULL);
+    s->residual_eq3 = v3_dist(a, s->capitulum_w);
+    sim_cached_point(s, d->ulna, d->trochlea, a, NULL);
+    s->residual_eq4 = v3_dist(a, s->trochlea_w);
+    sim_cached_point(s, d->radius, d->druj, a, NULL);
+    sim_cached_point(s, d->ulna, d->druj, c, NULL);
     s->residual_eq5 = v3_dist(a, c);
     /* forearm elevation above the horizontal (plane normal to gravity; y if no gravity) */
     double up[3], fa[3];
     v3_scale(up, m->experiment.gravity, -1.0);
     if (v3_normalize(up) == 0.0) v3_set(up, 0, 1, 0);
-    sim_point_world(s, d->ulna, d->druj, a);
-    sim_point_world(s, d->ulna, d->trochlea, c);
-    v3_sub(fa, a, c);
+    sim_cached_point(s, d->ulna, d->druj, a, NULL);
+    v3_sub(fa, a, s->trochlea_w);
     v3_normalize(fa);
     s->forearm_elevation = asin(fmax(-1.0, fmin(1.0, v3_dot(fa, up))));
     /* energy */
@@ -293,9 +285,7 @@ void sim_measure(SimState *s) {
     for (int i = 0; i < m->nbodies; i++) {
         if (!s->body[i] || i == d->humerus) continue;
         ke += body_kinetic(s->body[i]);
-        const dReal *x = dBodyGetPosition(s->body[i]);
-        double xv[3] = {x[0], x[1], x[2]};
-        pe -= m->mass[i].mass * v3_dot(m->experiment.gravity, xv);
+        pe -= m->mass[i].mass * v3_dot(m->experiment.gravity, s->pose_com[i]);
     }
     s->kinetic_energy = ke;
     s->potential_energy = pe;
@@ -681,18 +671,17 @@ static double muscle_stage(SimState *s, double dt, double *power_prev_end) {
     return power;
 }
 
-/* stimuli -> neurons (exact exponential sub-steps of at most 0.2 ms) -> muscle inputs */
+/* stimuli -> neurons (exact exponential step) -> muscle inputs */
 static void neuron_stage(SimState *s, double t_start, double dt) {
     const ElbowModel *m = s->model;
     if (!m->nneurons) return;
     for (int k = 0; k < m->nneurons; k++) s->neuron_current[k] = 0.0;
     for (int j = 0; j < m->nstimuli; j++)
         s->neuron_current[m->stimuli[j].neuron] += stimulus_current(&m->stimuli[j], t_start);
-    int sub = (int)ceil(dt / NEURON_DEFAULT_DT_S - 1e-9);
-    if (sub < 1) sub = 1;
+    /* the current is constant over the step and the neuron's update is its exact
+     * exponential solution, so one step of dt equals AnimatLab's sub-steps of 0.2 ms */
     for (int k = 0; k < m->nneurons; k++)
-        for (int q = 0; q < sub; q++)
-            neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt / sub);
+        neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt);
     for (int i = 0; i < m->nmuscles; i++) {
         const MuscleDef *md = &m->muscles[i];
         if (md->neuron < 0) continue;

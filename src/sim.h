@@ -29,6 +29,7 @@ typedef struct {
     int point_body[SIM_MAX_PATH_SEGMENTS];        /* body each point is on */
     double point_ref[SIM_MAX_PATH_SEGMENTS][3];   /* [m] the same points in their body's reference frame */
     int wrapped[SIM_MAX_PATH_SEGMENTS];           /* segment k -> k+1 is an arc on wrap wrapped[k]-1 (0 = straight) */
+    double unit[SIM_MAX_PATH_SEGMENTS][3];        /* unit vector of straight segment k -> k+1 (0 across arcs) */
     /* stage activation */
     double voltage;            /* [V] driving neuron's membrane voltage (linear-hill input) */
     double excitation;         /* hill-flv excitation 0..1 */
