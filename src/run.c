@@ -39,14 +39,19 @@ double run_now_seconds(void) {
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* meshes and mass properties; these go through ODE, hence the init/close pair */
+static int finalize_model(ElbowModel *m, ElbowError *err) {
+    dInitODE2(0);
+    int rc = model_finalize(m, err);
+    dCloseODE();
+    return rc;
+}
+
 int run_load_model(const char *scene, const char *const *overrides, int noverrides,
                    ElbowModel *m, ElbowError *err) {
     model_init(m);
     if (scene_load(scene, overrides, noverrides, m, err)) return err->code;
-    dInitODE2(0); /* mass properties go through ODE */
-    int rc = model_finalize(m, err);
-    dCloseODE();
-    return rc;
+    return finalize_model(m, err);
 }
 
 static void progress(const SimState *s, double duration, double t0) {
@@ -83,7 +88,6 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
     return 0;
 }
 
-static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err);
 
 /* a sweep: one run per value (key=value appended to the overrides) into
  * <root>/<name>/<leaf>_<value>/, then <root>/<name>/sweep.csv with the settled state of each
@@ -131,7 +135,7 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
         sub.quiet = 1;
         RunResult r;
         if (!opt->quiet) printf("elbowsim: sweep %s = %s ...\n", sw->key, sw->values[v]);
-        rc = run_single(&sub, &r, err);
+        rc = run_scene(&sub, &r, err);
         if (rc) break;
         fprintf(csv, "%s,%.6f,%.6f,%.6f,%.6g", sw->values[v], RAD2DEG(r.final_flexion), RAD2DEG(r.final_elevation),
                 RAD2DEG(r.final_pronation), RAD2DEG(r.final_flexion_rate));
@@ -159,30 +163,29 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
     return 0;
 }
 
-int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
-    memset(res, 0, sizeof *res);
-    if (opt->write_output) {
-        /* a scene with a sweep: runs it once per value */
-        ElbowModel *m = calloc(1, sizeof *m);
-        if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
-        model_init(m);
-        int rc = scene_load(opt->scene_path, opt->overrides, opt->noverrides, m, err);
-        if (!rc && m->sweep.nvalues > 0) rc = run_sweep(opt, m, res, err);
-        else if (!rc) rc = -1;
-        model_free(m);
-        free(m);
-        if (rc != -1) return rc;
-        memset(err, 0, sizeof *err);
-    }
-    return run_single(opt, res, err);
-}
+/* finalizes a parsed model (meshes, mass) and runs it; takes ownership of m */
+static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err);
 
-static int run_single(const RunOptions *opt, RunResult *res, ElbowError *err) {
+int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
     memset(res, 0, sizeof *res);
     double t_setup = run_now_seconds();
     ElbowModel *m = calloc(1, sizeof *m);
     if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
-    int rc = run_load_model(opt->scene_path, opt->overrides, opt->noverrides, m, err);
+    model_init(m);
+    int rc = scene_load(opt->scene_path, opt->overrides, opt->noverrides, m, err);
+    if (!rc && opt->write_output && m->sweep.nvalues > 0) {
+        /* a scene with a sweep runs once per value */
+        rc = run_sweep(opt, m, res, err);
+    } else if (!rc) {
+        return run_model(opt, m, t_setup, res, err);
+    }
+    model_free(m);
+    free(m);
+    return rc;
+}
+
+static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err) {
+    int rc = finalize_model(m, err);
     if (rc) {
         model_free(m);
         free(m);
