@@ -1008,6 +1008,9 @@ int render_write_png(const Renderer *rd, const char *path, ElbowError *err) {
     png_init_io(png, f);
     /* fast zlib level: frames are flat-shaded-ish and compress well anyway */
     png_set_compression_level(png, 3);
+    /* no row filters: halves the encoding time of these flat-shaded frames for ~10% larger
+     * files (bench/results.md), still deterministic */
+    png_set_filter(png, 0, PNG_FILTER_NONE);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
