@@ -162,6 +162,28 @@ static int compute_normals_bbox(Mesh *m) {
 
 /* ---- loading ------------------------------------------------------------------------- */
 
+/* 0 if the file starts like a PLY file ("ply") but no line of its first MiB starts with the
+ * token end_header, else 1. assimp 5.2's PLY header parser loops forever on such a header
+ * (it ignores the end of the file; found by tests/fuzz/fuzz_mesh), so mesh_load refuses it. */
+static int ply_header_ends(FILE *fp) {
+    static const char tok[] = "end_header";
+    char magic[3];
+    rewind(fp);
+    if (fread(magic, 1, 3, fp) != 3 || memcmp(magic, "ply", 3) != 0) return 1;
+    int state = -1; /* characters of tok matched at the start of this line; -1 = no match */
+    for (long n = 3; n < (1L << 20); n++) {
+        int c = fgetc(fp);
+        if (c == EOF) return state == (int)sizeof tok - 1;
+        if (state == (int)sizeof tok - 1) {
+            if (c == ' ' || c == '\t' || c == '\r' || c == '\n') return 1;
+            state = -1;
+        }
+        if (c == '\n' || c == '\r') state = 0;
+        else if (state >= 0) state = c == tok[state] ? state + 1 : -1;
+    }
+    return 0;
+}
+
 int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char *err, size_t errsz) {
     if (err && errsz) err[0] = '\0';
     if (!out) return seterr(err, errsz, "mesh_load: no output Mesh given");
@@ -181,15 +203,39 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     int c0 = fgetc(fp);
     int readerr = ferror(fp);
     int readerrno = errno;
+    int ply_ok = readerr || c0 == EOF || ply_header_ends(fp);
     fclose(fp);
     if (readerr) return seterr(err, errsz, "mesh '%s': cannot read file: %s", path, strerror(readerrno));
     if (c0 == EOF) return seterr(err, errsz, "mesh '%s': file is empty", path);
+    if (!ply_ok) return seterr(err, errsz, "mesh '%s': PLY header without an end_header line", path);
 
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_PreTransformVertices | aiProcess_SortByPType;
-    const struct aiScene *sc = aiImportFile(path, flags);
+    /* Import, check, then post-process. assimp 5.2.5's importers can leave faces without
+     * indices (an OFF header promising more faces than the file holds, a PLY face line with a
+     * bad count) or with out-of-range indices, and aiProcess_Triangulate then aborts the whole
+     * process on an ai_assert (found by tests/fuzz/fuzz_mesh). ValidateDataStructure catches
+     * some of these, the loop below the rest, before any post-processing step runs. */
+    const struct aiScene *sc = aiImportFile(path, aiProcess_ValidateDataStructure);
+    if (!sc && strstr(aiGetErrorString(), "mNumMeshes is 0")) /* the validation's words for it */
+        return seterr(err, errsz, "mesh '%s': file contains no meshes", path);
     if (!sc) return seterr(err, errsz, "mesh '%s': unreadable or unsupported format (assimp: %s)", path,
                            aiGetErrorString());
+    for (unsigned i = 0; i < sc->mNumMeshes; i++) {
+        const struct aiMesh *am = sc->mMeshes[i];
+        for (unsigned f = 0; f < am->mNumFaces; f++) {
+            const struct aiFace *face = &am->mFaces[f];
+            unsigned bad = face->mNumIndices == 0 || !face->mIndices;
+            for (unsigned k = 0; !bad && k < face->mNumIndices; k++) bad = face->mIndices[k] >= am->mNumVertices;
+            if (bad) {
+                aiReleaseImport(sc);
+                return seterr(err, errsz, "mesh '%s': broken file: face %u of mesh %u has no or out-of-range vertex indices",
+                              path, f, i);
+            }
+        }
+    }
+    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                           aiProcess_PreTransformVertices | aiProcess_SortByPType;
+    sc = aiApplyPostProcessing(sc, flags);
+    if (!sc) return seterr(err, errsz, "mesh '%s': assimp post-processing failed (%s)", path, aiGetErrorString());
     if (sc->mNumMeshes == 0 || !sc->mMeshes) {
         aiReleaseImport(sc);
         return seterr(err, errsz, "mesh '%s': file contains no meshes", path);
@@ -206,9 +252,10 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
         nt += tri;
     }
     if (nt == 0) {
+        unsigned nmeshes = sc->mNumMeshes; /* read before the release: sc is freed there */
         aiReleaseImport(sc);
         return seterr(err, errsz, "mesh '%s': file contains no triangles (%u mesh(es) of points/lines only)",
-                      path, sc->mNumMeshes);
+                      path, nmeshes);
     }
     if (nv >= (size_t)INT32_MAX || nt * 3 >= (size_t)INT32_MAX) {
         aiReleaseImport(sc);
@@ -241,7 +288,15 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
         for (unsigned f = 0; f < am->mNumFaces; f++) {
             const struct aiFace *face = &am->mFaces[f];
             if (face->mNumIndices != 3) continue;
-            for (int k = 0; k < 3; k++) out->indices[3 * tcount + (size_t)k] = (uint32_t)(vbase + face->mIndices[k]);
+            for (int k = 0; k < 3; k++) {
+                if (face->mIndices[k] >= am->mNumVertices) { /* never trust an importer's indices */
+                    aiReleaseImport(sc);
+                    mesh_free(out);
+                    return seterr(err, errsz, "mesh '%s': face %u has vertex index %u out of range (%u vertices)",
+                                  path, f, face->mIndices[k], am->mNumVertices);
+                }
+                out->indices[3 * tcount + (size_t)k] = (uint32_t)(vbase + face->mIndices[k]);
+            }
             tcount++;
         }
         vbase += am->mNumVertices;

@@ -242,7 +242,47 @@ static struct fy_parser *parser_new(void) {
     return p;
 }
 
+/* destroys the parser and its diag. fy_parser_destroy() only drops its reference with
+ * fy_diag_unref(), which in libfyaml 0.7.12 frees the diag but not the errors it collected
+ * (only fy_diag_destroy() frees those): every YAML syntax error leaked ~500 bytes. */
+static void parser_free(struct fy_parser *fyp) {
+    struct fy_diag *diag = fy_parser_get_diag(fyp); /* our reference outlives the parser's */
+    fy_parser_destroy(fyp);
+    if (diag) fy_diag_destroy(diag);
+}
+
+/* YAML text must be Unicode, and libfyaml only reads UTF-8; worse, libfyaml 0.7.12 loops
+ * forever on a directive whose name holds an invalid UTF-8 byte ("%\xff", found by
+ * tests/fuzz/fuzz_scene). So invalid UTF-8 is rejected before libfyaml sees the text. */
+static int check_utf8(const char *name, const char *text, size_t len, ElbowError *err) {
+    const unsigned char *s = (const unsigned char *)text;
+    int line = 1, col = 1;
+    for (size_t i = 0; i < len;) {
+        unsigned c = s[i];
+        size_t n = c < 0x80 ? 1 : c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3 : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+        int ok = n > 0 && n <= len - i;
+        for (size_t k = 1; ok && k < n; k++) ok = (s[i + k] & 0xc0) == 0x80;
+        if (ok && n >= 3) { /* overlong forms, surrogates, beyond U+10FFFF */
+            unsigned d = s[i + 1];
+            ok = !((c == 0xe0 && d < 0xa0) || (c == 0xed && d >= 0xa0) || (c == 0xf0 && d < 0x90) ||
+                   (c == 0xf4 && d >= 0x90));
+        }
+        if (!ok)
+            return elbow_fail(err, ELBOW_EXIT_SCENE, "%s:%d:%d: not UTF-8 text (byte 0x%02x); scene files are UTF-8",
+                              name, line, col, c);
+        if (c == '\n') {
+            line++;
+            col = 1;
+        } else {
+            col++;
+        }
+        i += n;
+    }
+    return 0;
+}
+
 SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err) {
+    if (check_utf8(name, text, len, err)) return NULL;
     struct fy_parser *fyp = parser_new();
     if (!fyp) {
         elbow_fail(err, ELBOW_EXIT_INTERNAL, "%s: cannot create YAML parser", name);
@@ -251,26 +291,44 @@ SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowEr
     SNode *root = NULL;
     if (fy_parser_set_string(fyp, text, len) == 0) root = parse_with(fyp, name, err);
     else elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read input", name);
-    fy_parser_destroy(fyp);
+    parser_free(fyp);
     return root;
 }
 
+/* reads the whole file (so that check_utf8 sees it) and parses it */
 static SNode *load_file_raw(const char *path, ElbowError *err) {
     FILE *f = fopen(path, "rb");
     if (!f) {
         elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot open scene file (does it exist?)", path);
         return NULL;
     }
+    size_t len = 0, cap = 0;
+    char *buf = NULL;
+    int bad = 0;
+    for (;;) {
+        if (len == cap) {
+            char *nb = cap < ((size_t)1 << 30) ? realloc(buf, cap = cap ? 2 * cap : 8192) : NULL;
+            if (!nb) {
+                bad = 1;
+                break;
+            }
+            buf = nb;
+        }
+        size_t r = fread(buf + len, 1, cap - len, f);
+        len += r;
+        if (r == 0) {
+            bad = ferror(f);
+            break;
+        }
+    }
     fclose(f);
-    struct fy_parser *fyp = parser_new();
-    if (!fyp) {
-        elbow_fail(err, ELBOW_EXIT_INTERNAL, "%s: cannot create YAML parser", path);
+    if (bad) {
+        free(buf);
+        elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read scene file", path);
         return NULL;
     }
-    SNode *root = NULL;
-    if (fy_parser_set_input_file(fyp, path) == 0) root = parse_with(fyp, path, err);
-    else elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read scene file", path);
-    fy_parser_destroy(fyp);
+    SNode *root = stree_load_string(path, buf, len, err);
+    free(buf);
     return root;
 }
 
