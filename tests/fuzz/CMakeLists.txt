@@ -1,0 +1,44 @@
+# tests/fuzz: libFuzzer harnesses (a separate clang build, -DELBOW_FUZZ=ON: tests/fuzz/run.sh),
+# the corpus/regression replay (normal build, always) and valgrind memcheck (normal build,
+# when valgrind is installed). See tests/fuzz/README.md.
+
+option(ELBOW_FUZZ "build the libFuzzer harnesses fuzz_scene and fuzz_mesh (clang only)" OFF)
+
+set(ELBOW_FUZZ_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(ELBOW_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ELBOW_FUZZ=ON needs clang (libFuzzer): configure with CC=clang, "
+                        "e.g. tests/fuzz/run.sh (compiler here: ${CMAKE_C_COMPILER_ID})")
+  endif()
+  set(ELBOW_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # our code is instrumented for coverage and the sanitizers; ODE, assimp and libfyaml are
+  # the distribution's uninstrumented builds
+  target_compile_options(elbow_core PRIVATE -fsanitize=fuzzer-no-link ${ELBOW_FUZZ_SAN})
+  target_link_options(elbow_core INTERFACE -fsanitize=address,undefined)
+  foreach(h fuzz_scene fuzz_mesh)
+    add_executable(${h} ${h}.c)
+    set_target_properties(${h} PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    target_compile_options(${h} PRIVATE -fsanitize=fuzzer ${ELBOW_FUZZ_SAN})
+    target_link_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${h} PRIVATE elbow_core)
+  endforeach()
+endif()
+
+if(ELBOW_BUILD_TESTS)
+  # every corpus file and saved crash input through the harness code (tests/fuzz/replay.c)
+  add_executable(fuzz_replay replay.c)
+  set_target_properties(fuzz_replay PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_link_libraries(fuzz_replay PRIVATE elbow_core)
+  add_test(NAME fuzz_replay COMMAND fuzz_replay WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+  # valgrind memcheck of a short default run and of an error path; pointless (and failing)
+  # on a sanitizer build, whose shadow memory valgrind cannot run
+  find_program(ELBOW_VALGRIND valgrind)
+  if(ELBOW_VALGRIND AND NOT ELBOW_SANITIZE AND NOT ELBOW_FUZZ)
+    add_test(NAME test_valgrind
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_valgrind.sh $<TARGET_FILE:elbowsim>
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(test_valgrind PROPERTIES LABELS slow TIMEOUT 600)
+  endif()
+endif()

@@ -1,0 +1,43 @@
+# flattened from tests/bad/unknown_neuron.yaml (original expect: 3 unknown_neuron.yaml:4:25: experiment.stimuli.s.neuron: unknown neuron 'bicep_mn' (did you mean 'biceps_mn'?))
+model:
+  bodies:
+    humerus:
+      mass: 2.0325
+      com: [0, 0.116, -0.005]
+      inertia: [0.011946, 0.004121, 0.013409, 0, 0, 0]
+    ulna:
+      mass: 0.6075
+      com: [0, -0.114, -0.007]
+      inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]
+    radius:
+      mass: 0.6075
+      com: [0, -0.133, 0.02]
+      inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]
+    hand:
+      mass: 0.4575
+      com: [0, -0.323, 0.008]
+      inertia: [0.000892, 0.000547, 0.00134, 0, 0, 0]
+      weld_to: radius
+  elbow:
+    humerus: humerus
+    ulna: ulna
+    radius: radius
+    trochlea: [0, 0, -0.01]
+    capitulum: [0, 0, 0.012]
+    druj: [0, -0.228, -0.004]
+    mesh_pronation_deg: -90
+  neurons:
+    biceps_mn: {rest_potential_mV: -100, time_constant_ms: 100}
+  muscles:
+    biceps:
+      neuron: biceps_mn
+      path:
+      - body: humerus
+        point: [0.017, 0.115, 0.006]
+      - body: radius
+        point: [0.006, -0.04, 0.008]
+experiment:
+  duration: 2
+  initial: {flexion_deg: 90, pronation_deg: 0}
+  stimuli:
+    s: {neuron: bicep_mn, amplitude_nA: 27}

@@ -1,0 +1,3 @@
+model:
+  bodies:
+    ÿþ: {mass: 1}

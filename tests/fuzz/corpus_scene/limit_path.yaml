@@ -1,0 +1,59 @@
+# flattened from tests/scenes/bare_model.yaml
+model:
+  bodies:
+    humerus:
+      mass: 2.0325
+      com: [0, 0.116, -0.005]
+      inertia: [0.011946, 0.004121, 0.013409, 0, 0, 0]
+    ulna:
+      mass: 0.6075
+      com: [0, -0.114, -0.007]
+      inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]
+    radius:
+      mass: 0.6075
+      com: [0, -0.133, 0.02]
+      inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]
+    hand:
+      mass: 0.4575
+      com: [0, -0.323, 0.008]
+      inertia: [0.000892, 0.000547, 0.00134, 0, 0, 0]
+      weld_to: radius
+  elbow:
+    humerus: humerus
+    ulna: ulna
+    radius: radius
+    trochlea: [0, 0, -0.01]
+    capitulum: [0, 0, 0.012]
+    druj: [0, -0.228, -0.004]
+    mesh_pronation_deg: -90
+  muscles:
+    long:
+      path:
+        - {body: humerus, point: [0.01, 0.300, 0.0]}
+        - {body: humerus, point: [0.01, 0.290, 0.0]}
+        - {body: humerus, point: [0.01, 0.280, 0.0]}
+        - {body: humerus, point: [0.01, 0.270, 0.0]}
+        - {body: humerus, point: [0.01, 0.260, 0.0]}
+        - {body: humerus, point: [0.01, 0.250, 0.0]}
+        - {body: humerus, point: [0.01, 0.240, 0.0]}
+        - {body: humerus, point: [0.01, 0.230, 0.0]}
+        - {body: humerus, point: [0.01, 0.220, 0.0]}
+        - {body: humerus, point: [0.01, 0.210, 0.0]}
+        - {body: humerus, point: [0.01, 0.200, 0.0]}
+        - {body: humerus, point: [0.01, 0.190, 0.0]}
+        - {body: humerus, point: [0.01, 0.180, 0.0]}
+        - {body: humerus, point: [0.01, 0.170, 0.0]}
+        - {body: humerus, point: [0.01, 0.160, 0.0]}
+        - {body: humerus, point: [0.01, 0.150, 0.0]}
+        - {body: humerus, point: [0.01, 0.140, 0.0]}
+    wrapped:
+      path:
+        - {body: humerus, point: [0.01, 0.300, 0.0]}
+        - {body: humerus, point: [0.01, 0.290, 0.0]}
+      wrap:
+        - {body: humerus, center: [0, 0, 0], axis: [0, 0, 1], radius: 0.01, after_point: 0}
+        - {body: humerus, center: [0, 0, 0], axis: [0, 0, 1], radius: 0.01, after_point: 0}
+        - {body: humerus, center: [0, 0, 0], axis: [0, 0, 1], radius: 0.01, after_point: 0}
+experiment:
+  duration: 2
+  initial: {flexion_deg: 90, pronation_deg: 0}

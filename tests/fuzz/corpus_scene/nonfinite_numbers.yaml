@@ -1,0 +1,5 @@
+model:
+  bodies:
+    humerus: {mass: .inf}
+    ulna: {mass: -.Inf}
+    radius: {mass: nan}

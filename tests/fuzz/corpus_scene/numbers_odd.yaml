@@ -1,0 +1,3 @@
+model:
+  bodies:
+    humerus: {mass: 1e999, com: [0x10, 0o7, 1_000]}

@@ -1,0 +1,2 @@
+# expect: 3 circular include
+include: circular_b.yaml

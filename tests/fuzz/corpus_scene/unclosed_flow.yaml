@@ -1,0 +1,1 @@
+model: {bodies: {humerus: {mass: 1}}

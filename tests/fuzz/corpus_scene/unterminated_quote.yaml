@@ -1,0 +1,3 @@
+model:
+  bodies:
+    humerus: {mass: "2
