@@ -232,8 +232,9 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
             }
         }
     }
-    const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                           aiProcess_PreTransformVertices | aiProcess_SortByPType;
+    /* no aiProcess_JoinIdenticalVertices: weld_vertices() does the same job after placement
+     * in a fraction of the time (1M triangles: 3.1 s -> 1.9 s for OBJ, 2.4 s -> 0.5 s PLY) */
+    const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType;
     sc = aiApplyPostProcessing(sc, flags);
     if (!sc) return seterr(err, errsz, "mesh '%s': assimp post-processing failed (%s)", path, aiGetErrorString());
     if (sc->mNumMeshes == 0 || !sc->mMeshes) {
