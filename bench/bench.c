@@ -365,7 +365,7 @@ static void bench_csv(double nocsv_rate) {
         RunOutput out;
         ElbowError err = {0, ""};
         snprintf(m->output.name, sizeof m->output.name, "rows");
-        if (output_open(&out, m, s, 1, &err)) die("output_open", &err);
+        if (output_open(&out, m, 1, &err)) die("output_open", &err);
         double t0 = now();
         for (long k = 0; k < nrows; k++) output_row(&out, s);
         fflush(out.csv);
@@ -491,7 +491,6 @@ static void replica_step(SimState *s, double acc[ST_N], double clock_cost) {
             ms->fiber_length = r.fiber_length;
         }
         ms->tension = T;
-        ms->tension_prev = T;
         ms->power = -T * ms->speed;
         if (T > 0) path_apply_tension(s, i, T);
     }
@@ -504,11 +503,9 @@ static void replica_step(SimState *s, double acc[ST_N], double clock_cost) {
         for (int k = 0; k < m->nneurons; k++) s->neuron_current[k] = 0.0;
         for (int j = 0; j < m->nstimuli; j++)
             s->neuron_current[m->stimuli[j].neuron] += stimulus_current(&m->stimuli[j], t_start);
-        int sub = (int)ceil(dt / NEURON_DEFAULT_DT_S - 1e-9);
-        if (sub < 1) sub = 1;
+        /* as sim.c's neuron_stage: one exact exponential step per physics step */
         for (int k = 0; k < m->nneurons; k++)
-            for (int q = 0; q < sub; q++)
-                neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt / sub);
+            neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt);
         for (int i = 0; i < m->nmuscles; i++) {
             const MuscleDef *md = &m->muscles[i];
             if (md->neuron < 0) continue;
@@ -1036,7 +1033,7 @@ static int child_run(const char *mode) {
     SimState *s = make_sim(m);
     RunOutput out;
     ElbowError err = {0, ""};
-    if (output_open(&out, m, s, 1, &err)) die("output_open", &err);
+    if (output_open(&out, m, 1, &err)) die("output_open", &err);
     Renderer *r = render_create(m, &m->render, &err);
     if (!r) die("render_create", &err);
     char dir[1200], path[1300];

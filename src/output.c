@@ -17,7 +17,7 @@
 
 #define CSV_BUFFER_BYTES (1 << 20)
 
-static int mkdir_p(const char *path) {
+int output_mkdir_p(const char *path) {
     char tmp[ELBOW_PATH_MAX];
     snprintf(tmp, sizeof tmp, "%s", path);
     for (char *p = tmp + 1; *p; p++) {
@@ -28,6 +28,16 @@ static int mkdir_p(const char *path) {
     }
     if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
     return 0;
+}
+
+/* a YAML double-quoted scalar, with " and \\ escaped */
+void yaml_write_quoted(FILE *f, const char *text) {
+    fputc('"', f);
+    for (const char *p = text; *p; p++) {
+        if (*p == '"' || *p == '\\') fputc('\\', f);
+        fputc(*p, f);
+    }
+    fputc('"', f);
 }
 
 static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw) {
@@ -77,11 +87,10 @@ void output_row(RunOutput *o, const SimState *s) {
     o->rows++;
 }
 
-int output_open(RunOutput *o, const ElbowModel *m, const SimState *s, int force, ElbowError *err) {
-    (void)s;
+int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
     memset(o, 0, sizeof *o);
     snprintf(o->root, sizeof o->root, "%s", m->output.root);
-    if (mkdir_p(o->root))
+    if (output_mkdir_p(o->root))
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "output root '%s': cannot create it: %s", o->root,
                           strerror(errno));
     if ((size_t)snprintf(o->final_dir, sizeof o->final_dir, "%s/%s", o->root, m->output.name) >= sizeof o->final_dir)
@@ -100,7 +109,9 @@ int output_open(RunOutput *o, const ElbowModel *m, const SimState *s, int force,
     char path[ELBOW_PATH_MAX + 256];
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", o->tmp_dir);
     FILE *f = fopen(path, "w");
-    if (!f || scene_write_resolved(m, f) || fclose(f)) {
+    int bad = !f || scene_write_resolved(m, f);
+    if (f && fclose(f)) bad = 1;
+    if (bad) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot write: %s", path, strerror(errno));
     }
@@ -142,8 +153,14 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
         char stamp[64];
         strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", gmtime(&now));
         fprintf(f, "# elbowsim run metadata\nstatus: %s\n", sum->status);
-        if (sum->message && sum->message[0]) fprintf(f, "message: \"%s\"\n", sum->message);
-        fprintf(f, "scene: \"%s\"\nfinished_utc: \"%s\"\n", m->scene_path, stamp);
+        if (sum->message && sum->message[0]) {
+            fputs("message: ", f);
+            yaml_write_quoted(f, sum->message);
+            fputc('\n', f);
+        }
+        fputs("scene: ", f);
+        yaml_write_quoted(f, m->scene_path);
+        fprintf(f, "\nfinished_utc: \"%s\"\n", stamp);
         fprintf(f, "elbowsim_version: \"%s\"\n", ELBOW_VERSION);
         fprintf(f, "libraries:\n  ode: \"%s\"\n  ode_configuration: \"%s\"\n  assimp: \"%s\"\n  libfyaml: \"%s\"\n  libpng: \"%s\"\n",
                 ELBOW_ODE_VERSION, dGetConfiguration(), ELBOW_ASSIMP_VERSION, fy_library_version(),

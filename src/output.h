@@ -32,7 +32,7 @@ typedef struct {
 
 /* creates the temporary run folder (refusing an existing final folder unless force) and
  * writes the resolved scene and the CSV header */
-int output_open(RunOutput *o, const ElbowModel *m, const SimState *s, int force, ElbowError *err);
+int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err);
 /* one CSV row of the current state */
 void output_row(RunOutput *o, const SimState *s);
 /* closes the CSV, writes metadata.yaml, moves the folder into place */
@@ -40,6 +40,11 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
                   int force, ElbowError *err);
 /* removes the temporary folder (error before the run started) */
 void output_abort(RunOutput *o);
+
+/* mkdir -p; 0 on success */
+int output_mkdir_p(const char *path);
+/* writes text as a YAML double-quoted scalar (" and \\ escaped) */
+void yaml_write_quoted(FILE *f, const char *text);
 
 /* removes a folder tree (only used on run folders); 0 on success */
 int output_remove_tree(const char *dir);

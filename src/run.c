@@ -101,7 +101,7 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
     if (!opt->force && stat(dir, &st) == 0)
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: a sweep folder of that name exists; pass --force to replace it", dir);
     output_remove_tree(tmp);
-    if (mkdir(m->output.root, 0777) && errno != EEXIST)
+    if (output_mkdir_p(m->output.root))
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "output root '%s': cannot create it: %s", m->output.root, strerror(errno));
     if (mkdir(tmp, 0777))
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the sweep folder: %s", tmp, strerror(errno));
@@ -114,7 +114,7 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot write", path);
     }
     fprintf(csv, "%s,settled_flexion_deg,settled_elevation_deg,settled_pronation_deg,final_flexion_rate_deg_s", leaf);
-    for (int i = 0; i < m->nmuscles; i++) fprintf(csv, ",%s_tension_N", m->muscles[i].name);
+    for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) fprintf(csv, ",%s_tension_N", m->muscles[i].name);
     fputc('\n', csv);
     int rc = 0;
     for (int v = 0; v < sw->nvalues && !rc; v++) {
@@ -123,7 +123,17 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
         for (int k = 0; k < opt->noverrides && n < 250; k++) ov[n++] = opt->overrides[k];
         char set_value[400], set_root[ELBOW_PATH_MAX + 140], set_name[200];
         snprintf(set_value, sizeof set_value, "%s=%s", sw->key, sw->values[v]);
-        snprintf(set_root, sizeof set_root, "output.root=%s", tmp);
+        /* the folder name as a YAML double-quoted string: --set values are parsed as YAML */
+        char quoted[ELBOW_PATH_MAX + 130];
+        size_t q = 0;
+        quoted[q++] = '"';
+        for (const char *c = tmp; *c && q + 3 < sizeof quoted; c++) {
+            if (*c == '"' || *c == '\\') quoted[q++] = '\\';
+            quoted[q++] = *c;
+        }
+        quoted[q++] = '"';
+        quoted[q] = '\0';
+        snprintf(set_root, sizeof set_root, "output.root=%s", quoted);
         snprintf(set_name, sizeof set_name, "output.name=%.60s_%.60s", leaf, sw->values[v]);
         ov[n++] = "sweep=null";
         ov[n++] = set_value;
@@ -201,7 +211,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     }
     RunOutput out;
     memset(&out, 0, sizeof out);
-    if (opt->write_output && output_open(&out, m, s, opt->force, err)) {
+    if (opt->write_output && output_open(&out, m, opt->force, err)) {
         sim_destroy(s);
         model_free(m);
         free(m);
@@ -235,8 +245,8 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     const char *status = "complete";
     char message[600] = "";
     if (opt->write_output) output_row(&out, s);
-    for (long k = 0; k <= nsteps; k++) {
-        /* frames due at this time (frame j shows t = j / fps) */
+    for (long k = 0; k < nsteps; k++) {
+        /* frames due at this time (frame j shows t = j / fps, j < duration x fps) */
         while (frame < nframes && s->time + 0.5 * x->timestep >= (double)frame / m->render.fps) {
             char path[ELBOW_PATH_MAX + 240];
             snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
@@ -248,7 +258,6 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             snprintf(message, sizeof message, "rendering failed: %.500s", err->msg);
             break;
         }
-        if (k == nsteps) break;
         if (run_interrupted()) {
             status = "interrupted";
             snprintf(message, sizeof message, "interrupted by signal at t = %.6f s (step %ld of %ld)",

@@ -133,7 +133,7 @@ void sim_set_coordinates(SimState *s, double flexion, double pronation, double f
     const ElbowModel *m = s->model;
     const ElbowDef *d = &m->elbow;
     const double *Rh = d->humerus_rotation, *th = d->humerus_translation;
-    double Rf[9], tf[9], Rp[9], tp[3];
+    double Rf[9], tf[3], Rp[9], tp[3];
     rotation_about(m->flexion_axis, d->trochlea, flexion, Rf, tf);
     rotation_about(m->pronation_axis, d->capitulum, pronation - d->mesh_pronation, Rp, tp);
     /* ulna: H * F;  radius: H * F * P */
@@ -641,7 +641,7 @@ static double muscle_stage(SimState *s, double dt, double *power_prev_end) {
         const MuscleDef *md = &m->muscles[i];
         MuscleState *ms = &s->muscle[i];
         path_update(s, i);
-        prev_end += -ms->tension_prev * ms->speed;
+        prev_end += -ms->tension * ms->speed; /* last step's tension, this step's start speed */
         double T;
         if (md->law == MUSCLE_LINEAR_HILL) {
             const LinearHillParams *p = &ms->linear_hill_params;
@@ -662,7 +662,6 @@ static double muscle_stage(SimState *s, double dt, double *power_prev_end) {
             ms->fiber_length = r.fiber_length;
         }
         ms->tension = T;
-        ms->tension_prev = T;
         ms->power = -T * ms->speed;
         power += ms->power;
         if (T > 0) path_apply_tension(s, i, T);

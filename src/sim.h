@@ -38,7 +38,6 @@ typedef struct {
     double active_force;       /* [N] linear-hill A = TL ST; hill-flv F0 a fL fV */
     /* stage force */
     double tension;            /* [N] applied along the path */
-    double tension_prev;       /* [N] applied in the step before (for the work integral) */
     double power;              /* [W] -T dL/dt, delivered to the bodies */
     LinearHillState linear_hill; /* law linear-hill */
     LinearHillParams linear_hill_params; /* law linear-hill: the model's, with rest length and

@@ -376,9 +376,9 @@ void stree_merge(SNode *dst, SNode *src) {
         SNode *next = c->next;
         c->next = NULL;
         SNode *d = stree_get(dst, c->key);
-        if (d && is_null(c)) {
+        if (is_null(c)) {
             /* an override of null removes the key (e.g. explicit mass -> density) */
-            remove_child(dst, d);
+            if (d) remove_child(dst, d);
             stree_free(c);
         } else if (d) {
             d->key_line = c->key_line;
@@ -545,8 +545,8 @@ int stree_set(SNode *root, const char *assignment, ElbowError *err) {
             val->key = key;
             val->key_line = 1;
             val->key_col = (int)(p - assignment) + 7;
-            if (next && is_null(val)) {
-                remove_child(cur, next);
+            if (is_null(val)) { /* remove the key (nothing to do if it is absent) */
+                if (next) remove_child(cur, next);
                 stree_free(val);
             } else if (next) {
                 stree_merge(next, val);
@@ -557,6 +557,11 @@ int stree_set(SNode *root, const char *assignment, ElbowError *err) {
         }
         if (!next) {
             next = node_new(SN_MAP, label, 1, (int)(p - assignment) + 7);
+            if (!next) {
+                free(key);
+                stree_free(val);
+                return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+            }
             next->key = key;
             next->key_line = 1;
             next->key_col = next->col;

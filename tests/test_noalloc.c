@@ -240,7 +240,7 @@ static int output_row_no_alloc(void) {
     snprintf(m->output.root, sizeof m->output.root, "%s", root);
     snprintf(m->output.name, sizeof m->output.name, "rows");
     RunOutput out;
-    ENSURE(output_open(&out, m, s, 1, &err) == 0);
+    ENSURE(output_open(&out, m, 1, &err) == 0);
     output_row(&out, s); /* first row outside the count */
     for (int k = 0; k < 10; k++) ENSURE(sim_step(s) == 0);
     count_start();
