@@ -90,6 +90,13 @@ static void wrap_solve(const WrapCylinderDef *w, const double P[3], const double
     out->wraps = 1;
 }
 
+/* a path point is in the path unless it is conditional and its coordinate is out of range */
+static int point_active(const SimState *s, const PathPointDef *pd) {
+    if (!pd->conditional) return 1;
+    double q = pd->coordinate == COORD_FLEXION ? s->flexion : s->pronation;
+    return q >= pd->range_min && q <= pd->range_max;
+}
+
 /* dx/dq for a point on body root r at world x */
 static void jacobians(const SimState *s, int r, const double x[3], double jf[3], double jp[3]) {
     const ElbowDef *d = &s->model->elbow;
@@ -117,10 +124,7 @@ void path_update(SimState *s, int i) {
     int n = 0;
     for (int k = 0; k < md->npoints; k++) {
         const PathPointDef *pd = &md->points[k];
-        if (pd->conditional) {
-            double q = pd->coordinate == COORD_FLEXION ? s->flexion : s->pronation;
-            if (q < pd->range_min || q > pd->range_max) continue;
-        }
+        if (!point_active(s, pd)) continue;
         int r = model_body_root(m, pd->body);
         sim_cached_point(s, r, pd->point, ms->point_world[n], vel[n]);
         ms->point_body[n] = r;
@@ -134,11 +138,7 @@ void path_update(SimState *s, int i) {
             if (wd->after_point != k) continue;
             /* next active definition point */
             int k2 = k + 1;
-            while (k2 < md->npoints && md->points[k2].conditional) {
-                double q = md->points[k2].coordinate == COORD_FLEXION ? s->flexion : s->pronation;
-                if (q >= md->points[k2].range_min && q <= md->points[k2].range_max) break;
-                k2++;
-            }
+            while (k2 < md->npoints && !point_active(s, &md->points[k2])) k2++;
             if (k2 >= md->npoints) continue;
             double xq[3], P[3], Q[3];
             sim_cached_point(s, model_body_root(m, md->points[k2].body), md->points[k2].point, xq, NULL);

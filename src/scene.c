@@ -267,11 +267,6 @@ static int valid_name(const char *s) {
     return strcmp(s, ".") && strcmp(s, "..");
 }
 
-static void dir_of(const char *path, char *out, size_t n) {
-    const char *slash = strrchr(path, '/');
-    if (!slash) snprintf(out, n, ".");
-    else snprintf(out, n, "%.*s", (int)(slash - path), path);
-}
 
 /* ------------------------------------------------------------------- sections --- */
 
@@ -286,7 +281,7 @@ static int read_body(Walk *w, ElbowModel *m, SNode *bn, int index, SNode **weld_
         if (mesh->kind != SN_SCALAR || !mesh->text[0])
             return fail_at(w, mesh, "mesh", "expected a mesh file name, got %s", kind_name(mesh));
         char dir[ELBOW_PATH_MAX];
-        dir_of(mesh->file, dir, sizeof dir);
+        stree_dir_of(mesh->file, dir, sizeof dir);
         if (mesh->text[0] == '/' || strncmp(mesh->file, "--set", 5) == 0)
             snprintf(b->mesh_path, sizeof b->mesh_path, "%s", mesh->text);
         else if ((size_t)snprintf(b->mesh_path, sizeof b->mesh_path, "%s/%s", dir, mesh->text) >= sizeof b->mesh_path)

@@ -299,6 +299,13 @@ static void odeMessage(int num, const char *msg, va_list ap) {
     fputc('\n', stderr);
 }
 
+/* the joints attaching the ulna or radius to the humerus (NULL where a formulation has none) */
+static void humerus_joints(const SimState *s, dJointID out[3]) {
+    out[0] = s->joint_humeroulnar;
+    out[1] = s->joint_ulna_axial;
+    out[2] = s->joint_humeroradial;
+}
+
 static void set_stop_pair(dJointID j, int hinge, int axis, double lo, double hi) {
     static const int LO[3] = {dParamLoStop, dParamLoStop2, dParamLoStop3};
     static const int HI[3] = {dParamHiStop, dParamHiStop2, dParamHiStop3};
@@ -417,7 +424,8 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         set_stop_pair(s->joint_radioulnar, 1, 0, plo, phi);
     }
     /* the joints holding the forearm on the humerus report their forces */
-    dJointID held[3] = {s->joint_humeroulnar, s->joint_ulna_axial, s->joint_humeroradial};
+    dJointID held[3];
+    humerus_joints(s, held);
     for (int k = 0; k < 3; k++)
         if (held[k]) dJointSetFeedback(held[k], &s->feedback[k]);
     /* muscle and neuron state */
@@ -473,7 +481,8 @@ void sim_destroy(SimState *s) {
 
 void sim_humerus_reaction(const SimState *s, double force[3], double moment[3]) {
     const ElbowDef *d = &s->model->elbow;
-    dJointID held[3] = {s->joint_humeroulnar, s->joint_ulna_axial, s->joint_humeroradial};
+    dJointID held[3];
+    humerus_joints(s, held);
     double T[3];
     sim_point_world(s, d->humerus, d->trochlea, T);
     v3_set(force, 0, 0, 0);

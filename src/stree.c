@@ -394,7 +394,7 @@ void stree_merge(SNode *dst, SNode *src) {
 
 /* ---------------------------------------------------------------------- includes --- */
 
-static void dir_of(const char *path, char *out, size_t n) {
+void stree_dir_of(const char *path, char *out, size_t n) {
     const char *slash = strrchr(path, '/');
     if (!slash) snprintf(out, n, ".");
     else snprintf(out, n, "%.*s", (int)(slash - path), path);
@@ -424,7 +424,7 @@ static int load_includes(const SNode *inc, const char *including, SNode *acc,
                               "%s:%d:%d: include: expected a file name (a string)",
                               items[i]->file, items[i]->line, items[i]->col);
         char dir[PATH_MAX], full[PATH_MAX * 2];
-        dir_of(including, dir, sizeof dir);
+        stree_dir_of(including, dir, sizeof dir);
         if (items[i]->text[0] == '/') snprintf(full, sizeof full, "%s", items[i]->text);
         else snprintf(full, sizeof full, "%s/%s", dir, items[i]->text);
         SNode *sub = load_rec(full, chain, depth + 1, err, items[i]);

@@ -38,6 +38,9 @@ void stree_free(SNode *n);
 SNode *stree_get(const SNode *map, const char *key);
 int stree_count(const SNode *n);
 
+/* the folder part of a path ("." when there is none) */
+void stree_dir_of(const char *path, char *out, size_t n);
+
 /* Levenshtein distance, for did-you-mean suggestions */
 int stree_edit_distance(const char *a, const char *b);
 /* best candidate within a plausible distance of `word`, or NULL */
