@@ -120,6 +120,7 @@ elbow_layer(elbow_app
   src/api.c         # the public C API (include/elbowsim/elbowsim.h)
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
+  src/paper.c       # paper-report: the paper's section VI experiments against its statements
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
 
@@ -204,6 +205,8 @@ if(ELBOW_BUILD_TESTS)
   elbow_add_test(test_staticopt)
   add_test(NAME test_include_graph COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_include_graph.sh)
   add_test(NAME test_schema_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_schema_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md)
+  add_test(NAME test_paper_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_paper_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   # the core alone links with ODE and libm only (no io, viz or app symbol reachable)
   add_executable(test_layers tests/test_layers.c)
   set_target_properties(test_layers PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

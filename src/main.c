@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "interrupt.h"
 #include "output.h"
+#include "paper.h"
 #include "plot.h"
 #include "run.h"
 #include "scene.h"
@@ -24,6 +25,8 @@ static void usage(FILE *f) {
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
             "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
+            "       elbowsim paper-report [--markdown] [--scenes DIR]   the paper's section VI criteria: paper, ours,\n"
+            "                                      agrees/deviates, for the anatomical and the paper geometry\n"
             "       elbowsim --version | --help\n"
             "\n"
             "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
@@ -153,6 +156,28 @@ static int real_main(int argc, char **argv) {
         }
         scene_print_reference(stdout, argc == 3);
         return 0;
+    }
+    if (!strcmp(cmd, "paper-report")) {
+        const char *dir = "scenes";
+        int markdown = 0;
+        for (int i = 2; i < argc; i++) {
+            if (!strcmp(argv[i], "--markdown")) markdown = 1;
+            else if (!strcmp(argv[i], "--scenes") && i + 1 < argc) dir = argv[++i];
+            else {
+                fprintf(stderr, "elbowsim: usage: elbowsim paper-report [--markdown] [--scenes DIR] (DIR holds "
+                                "biceps_impulse.yaml, pronation.yaml, combined.yaml and paper_geometry/; default "
+                                "scenes, from the repository root)\n");
+                return ELBOW_EXIT_USAGE;
+            }
+        }
+        PaperReport *rep = calloc(1, sizeof *rep);
+        if (!rep) return ELBOW_EXIT_INTERNAL;
+        ElbowError perr = {0, ""};
+        int rc = paper_report_run(dir, rep, &perr);
+        if (rc) fprintf(stderr, "elbowsim: error: %s\n", perr.msg);
+        else paper_report_print(stdout, rep, markdown);
+        free(rep);
+        return rc;
     }
     if (!strcmp(cmd, "plot")) {
         if (argc != 3 || argv[2][0] == '-') {

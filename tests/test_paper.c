@@ -1,115 +1,136 @@
-/* The paper's section VI results, checked on every test run against the shipped scenes.
+/* The paper's section VI, honestly: every criterion of paper.c (the paper's statement turned
+ * into a range, never a window around this model's output) for both geometries.
  *
- * Each criterion states the paper's range. Where this model does not meet it (with
- * physically defensible parameters, nothing tuned to pass), the README's results section
- * says so with the value measured, and the test pins that documented value instead: the
- * check then guards against regressions and prints DEVIATION, so a change that brings the
- * model into the paper's range, or moves it further away, shows up here. */
+ * A criterion not in `expected_deviations` must agree; one in it must deviate. So the test
+ * fails loudly both when an agreeing criterion starts to deviate (a regression) and when a
+ * listed deviation starts to agree (then remove it from the list, and regenerate the README
+ * table: `elbowsim paper-report --markdown`). Each listed deviation says why it deviates; the
+ * README's results section says the same. The trajectories themselves are pinned bit for bit
+ * by the golden hashes (tests/test_golden.sh), so no snapshot windows are kept here. */
 #include <stdlib.h>
 #include <string.h>
 
+#include "model.h"
+#include "paper.h"
 #include "run.h"
-#include "sim.h"
 #include "test.h"
 #include "vec3.h"
 
-static int g_deviations = 0;
+typedef struct {
+    PaperGeometry geometry;
+    PaperCriterionId criterion;
+    const char *why;
+} ExpectedDeviation;
 
-/* paper range [lo, hi]; if outside it, the value must be within the documented [dlo, dhi] */
-static int criterion(const char *what, double value, double lo, double hi, double dlo, double dhi) {
-    if (value >= lo && value <= hi) {
-        printf("  agrees     %-58s %9.3f   paper [%g, %g]\n", what, value, lo, hi);
-        return 0;
-    }
-    g_deviations++;
-    printf("  DEVIATION  %-58s %9.3f   paper [%g, %g], documented [%g, %g]\n", what, value, lo, hi, dlo, dhi);
-    return !(value >= dlo && value <= dhi);
-}
+static const ExpectedDeviation expected_deviations[] = {
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_BICEPS_SHORTENING,
+     "anatomical biceps moment arm 3.8 cm at 90 deg (paper's implied 2.3 cm)"},
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_TRICEPS_RATIO, "anatomical triceps arm (1.9 cm) is half the biceps' (3.8 cm)"},
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_ELEVATION_AT_5S, "anatomical arms: equilibrium at 36 deg"},
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_OVERSHOOT,
+     "a 1.67 kg forearm on the paper's muscles is underdamped: it overshoots and swings back"},
+    {PAPER_GEOMETRY_PAPER, PAPER_OVERSHOOT,
+     "a 1.67 kg forearm on the paper's muscles is underdamped: it rises onto the 145 deg stop"},
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_BICEPS_TRICEPS_LENGTH,
+     "the anatomical biceps tendon winds round the radius: it is the main supinator"},
+    {PAPER_GEOMETRY_ANATOMICAL, PAPER_PRONATION_RETURN,
+     "the passive return relaxes with B/Kpe = 0.6 s: from 53 deg, 1 deg takes ~2 s"},
+    {PAPER_GEOMETRY_PAPER, PAPER_PRONATION_RETURN,
+     "the passive return relaxes with B/Kpe = 0.6 s: from 58 deg, 1 deg takes ~2.5 s"},
+};
+#define NEXPECTED (int)(sizeof expected_deviations / sizeof expected_deviations[0])
 
-static ElbowModel g_model;
+static PaperReport g_report;
+static int g_have = 0;
 
-static SimState *make(const char *scene) {
+static int report(void) {
+    if (g_have) return 0;
     ElbowError err = {0, ""};
-    model_free(&g_model);
-    if (run_load_model(scene, NULL, 0, &g_model, &err)) {
-        fprintf(stderr, "%s\n", err.msg);
-        return NULL;
-    }
-    return sim_create(&g_model, &err);
+    int rc = paper_report_run("scenes", &g_report, &err);
+    if (rc) fprintf(stderr, "paper_report_run: %s\n", err.msg);
+    g_have = rc == 0;
+    return rc;
 }
 
-static int muscle(const char *name) { return model_find_muscle(&g_model, name); }
+static const ExpectedDeviation *expected(int g, int c) {
+    for (int k = 0; k < NEXPECTED; k++)
+        if ((int)expected_deviations[k].geometry == g && (int)expected_deviations[k].criterion == c)
+            return &expected_deviations[k];
+    return NULL;
+}
 
-/* VI.A: both biceps at 27 nA for 5 s from 90 deg flexion */
-static int test_biceps_impulse(void) {
-    SimState *s = make("scenes/biceps_impulse.yaml");
-    ENSURE(s);
-    int bi = muscle("biceps_radius"), tri = muscle("triceps");
-    double Lb0 = s->muscle[bi].length, Lt0 = s->muscle[tri].length;
-    double Lb_min = Lb0, Lt_max = Lt0, elev_max = -1e9, elev_at_5 = 0;
-    double T_end_max = 0, elev_end = 0;
-    long n = (long)llround(g_model.experiment.duration / g_model.experiment.timestep);
-    for (long k = 0; k < n; k++) {
-        ENSURE(sim_step(s) == 0);
-        Lb_min = fmin(Lb_min, s->muscle[bi].length);
-        Lt_max = fmax(Lt_max, s->muscle[tri].length);
-        if (s->time <= 5.0) elev_max = fmax(elev_max, s->forearm_elevation);
-        if (fabs(s->time - 5.0) < 0.5e-3) elev_at_5 = s->forearm_elevation;
-    }
-    elev_end = s->forearm_elevation;
-    for (int i = 0; i < g_model.nmuscles; i++) T_end_max = fmax(T_end_max, s->muscle[i].tension);
-    double shorten_cm = 100 * (Lb0 - Lb_min), lengthen_cm = 100 * (Lt_max - Lt0);
-    double eq_deg = RAD2DEG(elev_at_5), overshoot = RAD2DEG(elev_max - elev_at_5);
-    int bad = 0;
-    bad |= criterion("biceps shortening [cm]", shorten_cm, 1.5, 2.5, 2.5, 3.0);
-    bad |= criterion("triceps lengthening / biceps shortening", lengthen_cm / shorten_cm, 0.7, 1.3, 0.4, 0.55);
-    bad |= criterion("forearm equilibrium above the horizontal at 5 s [deg]", eq_deg, 40, 60, 33, 39);
-    bad |= criterion("overshoot before the equilibrium [deg]", overshoot, -1e9, 2.0, 3.0, 4.5);
-    bad |= criterion("back at the initial position at 12 s (|elevation|) [deg]", fabs(RAD2DEG(elev_end)), 0, 1.0, 0, 1.0);
-    bad |= criterion("largest muscle tension at 12 s [N] (back to rest)", T_end_max, 0, 0.25, 0, 0.25);
-    sim_destroy(s);
-    ENSURE(!bad);
+static int test_criteria_agree_or_are_listed(void) {
+    ENSURE(report() == 0);
+    int bad = 0, agree = 0;
+    for (int g = 0; g < PAPER_GEOMETRY_COUNT; g++)
+        for (int c = 0; c < PAPER_NCRITERIA; c++) {
+            const PaperCriterion *pc = &paper_criteria[c];
+            double v = g_report.geometry[g].value[c];
+            int ok = g_report.geometry[g].agrees[c];
+            const ExpectedDeviation *e = expected(g, c);
+            agree += ok;
+            if (e && ok) {
+                bad++;
+                printf("  FAIL  %-10s %-24s %.3f now AGREES with the paper [%g, %g]: remove it from "
+                       "expected_deviations in tests/test_paper.c and regenerate the README table "
+                       "(elbowsim paper-report --markdown)\n",
+                       paper_geometry_names[g], pc->id, v, pc->lo, pc->hi);
+            } else if (!e && !ok) {
+                bad++;
+                printf("  FAIL  %-10s %-24s %.3f DEVIATES from the paper [%g, %g] and is not an expected "
+                       "deviation (a regression, or add it to the list with the reason)\n",
+                       paper_geometry_names[g], pc->id, v, pc->lo, pc->hi);
+            } else {
+                printf("  %-8s %-10s %-24s %9.3f  paper [%g, %g]%s%s%s\n", ok ? "agrees" : "deviates",
+                       paper_geometry_names[g], pc->id, v, pc->lo, pc->hi, e ? "  (expected: " : "",
+                       e ? e->why : "", e ? ")" : "");
+            }
+        }
+    printf("  %d of %d criteria agree (%d expected deviations)\n", agree, PAPER_GEOMETRY_COUNT * PAPER_NCRITERIA,
+           NEXPECTED);
+    ENSURE(bad == 0);
     return 0;
 }
 
-/* VI.B: hinge locked at 90 deg, 32 nA on the pronator teres for 5 s */
-static int test_pronation(void) {
-    SimState *s = make("scenes/pronation.yaml");
-    ENSURE(s);
-    int pt = muscle("pronator_teres"), brd = muscle("brachioradialis"), bi = muscle("biceps_radius"),
-        bu = muscle("biceps_ulna"), tri = muscle("triceps");
-    double L0[4] = {s->muscle[bi].length, s->muscle[bu].length, s->muscle[tri].length, 0};
-    double dL_max = 0, p0 = s->pronation, p_peak = 0, t_back = -1;
-    double T_pt_max = 0, T_other_max = 0, T_brd_max = 0;
-    long n = (long)llround(g_model.experiment.duration / g_model.experiment.timestep);
-    for (long k = 0; k < n; k++) {
-        ENSURE(sim_step(s) == 0);
-        dL_max = fmax(dL_max, fabs(s->muscle[bi].length - L0[0]));
-        dL_max = fmax(dL_max, fabs(s->muscle[bu].length - L0[1]));
-        dL_max = fmax(dL_max, fabs(s->muscle[tri].length - L0[2]));
-        p_peak = fmax(p_peak, s->pronation - p0);
-        T_pt_max = fmax(T_pt_max, s->muscle[pt].tension);
-        T_brd_max = fmax(T_brd_max, s->muscle[brd].tension);
-        for (int i = 0; i < g_model.nmuscles; i++)
-            if (i != pt) T_other_max = fmax(T_other_max, s->muscle[i].tension);
-        if (s->time > 5.0 && t_back < 0 && fabs(s->pronation - p0) < DEG2RAD(1)) t_back = s->time - 5.0;
+/* The paper geometry is what scenes/paper_geometry/arm.yaml says: biceps and triceps moment
+ * arms 2.3 cm at 90 deg flexion, equal (within 0.5 mm) */
+static int test_paper_geometry_moment_arms(void) {
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/paper_geometry/arm.yaml", NULL, 0, m, &err) == 0);
+    /* flexion from its lower limit (0) in 90-deg steps: row 1 is 90 deg */
+    double q[4], *arms = calloc(4 * (size_t)m->nmuscles, sizeof *arms);
+    ENSURE(arms);
+    long rows = run_moment_arms(m, 0, 90.0, q, arms, 4, &err);
+    ENSURE(rows >= 2);
+    ENSURE_NEAR(q[1], DEG2RAD(90), 1e-12);
+    int br = model_find_muscle(m, "biceps_radius"), bu = model_find_muscle(m, "biceps_ulna"),
+        tr = model_find_muscle(m, "triceps");
+    ENSURE(br >= 0 && bu >= 0 && tr >= 0);
+    double a_br = arms[m->nmuscles + br], a_bu = arms[m->nmuscles + bu], a_tr = arms[m->nmuscles + tr];
+    printf("  moment arms at 90 deg: biceps_radius %.4f, biceps_ulna %.4f, triceps %.4f m\n", a_br, a_bu, a_tr);
+    ENSURE_NEAR(a_br, 0.023, 0.0005);
+    ENSURE_NEAR(a_bu, 0.023, 0.0005);
+    ENSURE_NEAR(-a_tr, 0.023, 0.0005);
+    free(arms);
+    model_free(m);
+    free(m);
+    return 0;
+}
+
+/* The listed pronation-return deviation has the cause it names: after the impulse the passive
+ * muscles relax as exp(-t Kpe / B) (the linear-Hill muscle with its tension near zero: Kpe x +
+ * B dx/dt = 0), so the return's time constant is B / Kpe = 120 / 200 = 0.6 s, within 15 %,
+ * in both geometries */
+static int test_pronation_return_time_constant(void) {
+    ENSURE(report() == 0);
+    for (int g = 0; g < PAPER_GEOMETRY_COUNT; g++) {
+        printf("  %s: return time constant %.3f s (B/Kpe = 0.6 s)\n", paper_geometry_names[g],
+               g_report.geometry[g].pronation_decay_s);
+        ENSURE_REL(g_report.geometry[g].pronation_decay_s, 120.0 / 200.0, 0.15);
     }
-    int bad = 0;
-    printf("  pronation peak %.1f deg; pronator teres peak %.2f N, next largest %.2f N, brachioradialis %.2f N\n",
-           RAD2DEG(p_peak), T_pt_max, T_other_max, T_brd_max);
-    ENSURE(p_peak > DEG2RAD(10)); /* it pronated */
-    bad |= criterion("pronator teres tension / largest other tension", T_pt_max / T_other_max, 1.0, 1e9, 1.0, 1e9);
-    bad |= criterion("brachioradialis passive tension [N]", T_brd_max, 0.05, 1e9, 0.05, 1e9);
-    bad |= criterion("largest biceps/triceps length change [mm]", 1000 * dL_max, 0, 1.0, 6.5, 8.0);
-    bad |= criterion("return to within 1 deg after the impulse [s]", t_back < 0 ? 99 : t_back, 0, 1.5, 1.5, 2.5);
-    sim_destroy(s);
-    ENSURE(!bad);
     return 0;
 }
 
-static int test_summary(void) {
-    printf("  %d criteria deviate from the paper (documented in README, section Results)\n", g_deviations);
-    return 0;
-}
-
-TEST_MAIN(test_biceps_impulse, test_pronation, test_summary)
+TEST_MAIN(test_criteria_agree_or_are_listed, test_paper_geometry_moment_arms, test_pronation_return_time_constant)
