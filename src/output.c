@@ -464,6 +464,9 @@ int output_columns(const ElbowModel *m, OutputColumn *cols, int cap) {
     column(cols, cap, &n, "%.9g", "flexion_stop_moment_Nm", NULL, NULL);
     column(cols, cap, &n, "%.9g", "pronation_stop_moment_Nm", NULL, NULL);
     column(cols, cap, &n, "%.6g", "humeroradial_share", NULL, NULL);
+    /* the joints' work (the stops absorbing impacts) and the balance that includes it */
+    column(cols, cap, &n, "%.9g", "joint_work_J", NULL, NULL);
+    column(cols, cap, &n, "%.9g", "energy_balance_with_joints_J", NULL, NULL);
     return n;
 }
 
@@ -514,6 +517,8 @@ void output_row_values(const SimState *s, double *out) {
     *out++ = r->flexion_stop_moment;
     *out++ = r->pronation_stop_moment;
     *out++ = r->humeroradial_share;
+    *out++ = s->joint_work;
+    *out++ = s->kinetic_energy + s->potential_energy - s->work_in - s->joint_work;
 }
 
 int output_row(RunOutput *o, const SimState *s) {

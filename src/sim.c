@@ -807,6 +807,15 @@ void sim_stage_loads(SimState *s) {
 void sim_stage_integrate(SimState *s) {
     const double dt = s->model->experiment.timestep;
     s->step_start_time = s->time;
+    /* velocities before the step: the joints' work is their force x (before + after)/2 */
+    for (int b = 0; b < s->model->nbodies; b++) {
+        if (!s->body[b]) continue;
+        const dReal *v = dBodyGetLinearVel(s->body[b]), *w = dBodyGetAngularVel(s->body[b]);
+        for (int c = 0; c < 3; c++) {
+            s->body_velocity_before[b][c] = v[c];
+            s->body_velocity_before[b][3 + c] = w[c];
+        }
+    }
     dWorldStep(s->world, dt);
     s->step++;
     s->time = (double)s->step * dt;
@@ -837,6 +846,41 @@ void sim_stage_neurons(SimState *s) {
     sim_apply_excitation_overrides(s); /* API input: an override wins over the neuron */
 }
 
+/* power of one joint's feedback (force at each body's centre of mass, torque) on its bodies'
+ * velocities: before the step (body_velocity_before) or after it (ODE's) */
+static double joint_power(const SimState *s, dJointID j, const dJointFeedback *fb, int before) {
+    double p = 0.0;
+    for (int k = 0; k < 2; k++) {
+        dBodyID b = dJointGetBody(j, k);
+        if (!b) continue;
+        const dReal *f = k ? fb->f2 : fb->f1, *t = k ? fb->t2 : fb->t1;
+        double v[6];
+        if (before) {
+            int i = 0;
+            while (i < s->model->nbodies && s->body[i] != b) i++;
+            if (i == s->model->nbodies) continue;
+            for (int c = 0; c < 6; c++) v[c] = s->body_velocity_before[i][c];
+        } else {
+            const dReal *lv = dBodyGetLinearVel(b), *av = dBodyGetAngularVel(b);
+            for (int c = 0; c < 3; c++) v[c] = lv[c], v[3 + c] = av[c];
+        }
+        p += f[0] * v[0] + f[1] * v[1] + f[2] * v[2] + t[0] * v[3] + t[1] * v[4] + t[2] * v[5];
+    }
+    return p;
+}
+
+/* power of every joint (each has feedback: sim_create), before or after the step */
+static double joints_power(const SimState *s, int before) {
+    dJointID held[3];
+    humerus_joints(s, held);
+    double p = 0.0;
+    for (int k = 0; k < 3; k++)
+        if (held[k]) p += joint_power(s, held[k], &s->feedback[k], before);
+    p += joint_power(s, s->joint_radioulnar, &s->feedback_forearm[0], before);
+    if (s->joint_pronation_limit) p += joint_power(s, s->joint_pronation_limit, &s->feedback_forearm[1], before);
+    return p;
+}
+
 void sim_stage_measure(SimState *s) {
     const double dt = s->model->experiment.timestep;
     sim_measure(s);
@@ -846,6 +890,7 @@ void sim_stage_measure(SimState *s) {
     double muscle_half = 0.5 * dt * (s->power_muscles + s->power_muscles_prev_end);
     s->muscle_work += muscle_half;
     s->work_in += muscle_half + 0.5 * dt * (s->power_loads + held_power(s));
+    s->joint_work += 0.5 * dt * (joints_power(s, 1) + joints_power(s, 0));
 }
 
 const char *const sim_warning_names[SIM_WARN_COUNT] = {

@@ -165,6 +165,13 @@ typedef struct SimState {
     double work_in;                  /* [J] work done on the bodies by loads, muscles and damping:
                                         force x (velocity before + after the step)/2 x dt, the
                                         rule that matches the integrator's kinetic energy */
+    double joint_work;               /* [J] work done on the bodies by the joints: their feedback
+                                        forces and torques x the bodies' velocities (before +
+                                        after the step)/2 x dt, as work_in. It is the stops and
+                                        locks absorbing impacts (ideal joints do none), so
+                                        KE + PE - work_in - joint_work stays flat */
+    double body_velocity_before[ELBOW_MAX_BODIES][6]; /* [m/s, rad/s] stage integrate: each ODE
+                                        body's linear and angular velocity before dWorldStep */
 
     /* external inputs held until changed (the public API, src/api.c; all zero/off after
      * sim_create, so a scene alone runs exactly as without them). Allocated by sim_create,

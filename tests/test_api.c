@@ -590,7 +590,7 @@ static int test_record_matches_run_csv(void) {
     ENSURE(m);
     ENSURE(elbowsim_model_record_every(m) == 7 && elbowsim_model_record_every(NULL) == -1);
     int nc = elbowsim_model_column_count(m);
-    ENSURE(nc == 10 + 3 * 1 + 7 * 9 + 4 + 3 * 7 + 4); /* + the joint reactions */
+    ENSURE(nc == 10 + 3 * 1 + 7 * 9 + 4 + 3 * 7 + 4 + 2); /* + the joint reactions, the joints' work and balance */
     ENSURE(elbowsim_model_column_name(m, nc) == NULL && elbowsim_model_column_name(m, -1) == NULL &&
            elbowsim_model_column_count(NULL) == -1);
     long need = elbowsim_record_row_count(500, 7);

@@ -285,6 +285,47 @@ static int test_pendulum_from_horizontal_and_energy(void) {
     return 0;
 }
 
+/* Energy across a stop impact: the bare forearm released from the horizontal falls onto the
+ * 0 deg extension stop. ODE's stop is an inelastic velocity constraint, so the impact takes
+ * most of the kinetic energy (about m g d) and KE + PE - work_in drops by it. joint_work (the
+ * joints' forces times the bodies' velocities, trapezoid over each step as work_in) holds
+ * exactly that: KE + PE - work_in - joint_work stays within 1 % of m g d over the swing and
+ * its impacts, while the uncorrected balance drops by more than a third of it. */
+static int stop_energy_case(const char *mode) {
+    char set_mode[64];
+    snprintf(set_mode, sizeof set_mode, "model.elbow.humeroulnar=%s", mode);
+    const char *sets[] = {"experiment.initial.flexion_deg=90", "experiment.lock.pronation_deg=0", set_mode};
+    if (load(BARE, sets, 3)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    double I, M, d, qeq;
+    pendulum_constants(s, &I, &M, &d, &qeq);
+    double mgd = M * 9.81 * d, e0 = s->kinetic_energy + s->potential_energy;
+    double worst_plain = 0, worst_corrected = 0;
+    long impacts_before = s->warning[SIM_WARN_STOP_IMPACT].count;
+    for (int k = 0; k < 1500; k++) {
+        ENSURE(sim_step(s) == 0);
+        double plain = s->kinetic_energy + s->potential_energy - s->work_in - e0;
+        worst_plain = fmax(worst_plain, fabs(plain));
+        worst_corrected = fmax(worst_corrected, fabs(plain - s->joint_work));
+    }
+    long impacts = s->warning[SIM_WARN_STOP_IMPACT].count - impacts_before;
+    printf("  %s: m g d = %.3f J, %ld stop impact(s); balance without the joints' work off by up to %.4f J, "
+           "with it %.2e J; joint work %.4f J\n",
+           mode, mgd, impacts, worst_plain, worst_corrected, s->joint_work);
+    ENSURE(impacts >= 1);
+    ENSURE(worst_plain > mgd / 3);
+    ENSURE(worst_corrected < 0.01 * mgd);
+    sim_destroy(s);
+    return 0;
+}
+
+static int test_stop_impact_energy(void) {
+    if (stop_energy_case("ball_amotor")) return 1;
+    return stop_energy_case("hinge");
+}
+
 /* a locked elbow holding a weight: reaction force and moment from statics */
 static int test_static_load_reaction(void) {
     const char *sets[] = {"experiment.lock.flexion_deg=90", "experiment.lock.pronation_deg=0",
@@ -876,4 +917,4 @@ TEST_MAIN(test_load_profiles, test_table_lookup_matches_linear, test_default_mod
           test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
           test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
           test_determinism, test_muscle_neuron_faults, test_damping_bound, test_stops_at_180, test_warnings,
-          test_ode_handlers_once, test_stages_equal_step)
+          test_ode_handlers_once, test_stages_equal_step, test_stop_impact_energy)
