@@ -27,7 +27,7 @@ const PaperCriterion paper_criteria[PAPER_NCRITERIA] = {
                                "\"reaches a state of equilibrium at around 50 deg\"", "VI.A, Fig. 18", 40, 60},
     [PAPER_OVERSHOOT] = {"overshoot", "overshoot: peak in 0-5 s minus the value at 5 s [deg]",
                          "\"non-oscillating\"", "VI.A, Fig. 18", -1e9, 2.0},
-    [PAPER_ELEVATION_END] = {"elevation_end", "|forearm above the horizontal| at 12 s [deg]",
+    [PAPER_ELEVATION_END] = {"elevation_end", "forearm above the horizontal at 12 s, absolute value [deg]",
                              "\"to its initial position in a bending of 90 deg\"", "VI.A, Fig. 18", 0, 1.0},
     [PAPER_TENSION_END] = {"tension_end", "largest muscle tension at 12 s [N]",
                            "\"the muscles go back to zero tension\"", "VI.A, Fig. 17", 0, 0.25},
