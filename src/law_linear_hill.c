@@ -224,6 +224,15 @@ static double lh_init(const void *params, double initial_length_m, double excita
     return 0.0;
 }
 
+/* isometric steady state (v = 0, dT/dt = 0): T_int = (Kpe x + TL ST(V)) / (1 + Kpe/Kse) */
+static void lh_settle(void *state, double length_m, double voltage_V) {
+    LinearHillLawState *s = state;
+    const LinearHillParams *p = &s->params;
+    double active = linear_hill_length_tension(p, length_m) * linear_hill_stimulus_tension(p, voltage_V);
+    s->state.tension_internal = (p->kpe * (length_m - p->rest_length) + active) / (1.0 + p->kpe / p->kse);
+    s->state.length_prev = length_m;
+}
+
 /* AnimatLab order: the muscle uses the voltage its neuron had after the last step; the speed is
  * AnimatLab's backward difference inside linear_hill_step, so speed_mps is not used */
 static double lh_step(const void *params, void *state, double length_m, double speed_mps, double voltage_V,
@@ -278,4 +287,5 @@ const MuscleLawClass muscle_law_linear_hill = {
     .drive_for = lh_drive_for,
     .capacity = lh_capacity,
     .max_force = lh_max_force,
+    .settle = lh_settle,
 };

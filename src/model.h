@@ -101,6 +101,8 @@ typedef struct {
     double initial_pronation;  /* [rad] */
     double initial_flexion_velocity;   /* [rad/s] */
     double initial_pronation_velocity; /* [rad/s] */
+    int initial_settled;               /* 1 = neurons and muscles start in the steady state of the
+                                          inputs at t = 0 (sim_create) */
     int lock_flexion;          /* 1 = flexion held at lock_flexion_value */
     double lock_flexion_value; /* [rad] */
     int lock_pronation;

@@ -56,6 +56,10 @@ typedef struct MuscleLawClass {
     void (*capacity)(const void *params, double length_m, double speed_mps, double *active_N, double *passive_N);
     /* the force [N] that draws a muscle at full width (render: muscle_width_by_force) */
     double (*max_force)(const void *params);
+    /* optional (NULL: init's state is already the steady one, as for laws whose activation
+     * starts at the initial excitation): after init, put the state into its isometric steady
+     * state at path length [m] and input drive (see `drive`); `experiment.initial.settled` */
+    void (*settle)(void *state, double length_m, double drive);
 } MuscleLawClass;
 
 /* drive_for of the laws driven by excitation: the excitation is the drive */

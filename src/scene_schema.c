@@ -221,6 +221,8 @@ static const SchemaKey initial_keys[] = {
     NUM(ExperimentDef, "pronation_deg", initial_pronation, "deg", DEG, 0, -180, 180, 0, "initial pronation (within the limits)"),
     NUM(ExperimentDef, "flexion_velocity_deg_s", initial_flexion_velocity, "deg/s", DEG, 0, -1e4, 1e4, 0, "initial flexion rate"),
     NUM(ExperimentDef, "pronation_velocity_deg_s", initial_pronation_velocity, "deg/s", DEG, 0, -1e4, 1e4, 0, "initial pronation rate"),
+    BOOL(ExperimentDef, "settled", initial_settled, 0,
+         "start each neuron at the steady potential of its t = 0 current and each muscle in its isometric steady state at the initial pose (false: at rest, no tension)"),
 };
 static const SchemaSection initial_schema = {"experiment.initial", initial_keys, N_(initial_keys), "initial pose"};
 

@@ -456,6 +456,16 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         return NULL;
     }
     for (int k = 0; k < m->nneurons; k++) s->neuron[k] = neuron_init_state();
+    if (x->initial_settled) {
+        /* each neuron at the steady potential of the current injected at t = 0 */
+        for (int k = 0; k < m->nneurons; k++) {
+            double current = 0.0;
+            for (int j = 0; j < m->nstimuli; j++)
+                if (m->stimuli[j].neuron == k) current += stimulus_current(&m->stimuli[j], 0.0);
+            const NeuronParams *np = &m->neurons[k].params;
+            s->neuron[k].E_mV = neuron_steady_potential_mV(np, current) - np->rest_potential_mV;
+        }
+    }
     for (int i = 0; i < m->nmuscles; i++) s->input_excitation[i] = SIM_NO_OVERRIDE;
     double f0 = x->lock_flexion ? x->lock_flexion_value : x->initial_flexion;
     double p0 = x->lock_pronation ? x->lock_pronation_value : x->initial_pronation;
@@ -477,8 +487,11 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         ms->voltage = md->neuron >= 0 ? neuron_membrane_voltage(&m->neurons[md->neuron].params, &s->neuron[md->neuron])
                                       : SIM_PASSIVE_VOLTAGE;
         ms->excitation = muscle_excitation(md, ms->voltage);
-        ms->activation = muscle_law_class(md->law)->init(model_law_params(md, md->law), ms->length,
-                                                         ms->excitation, &ms->law);
+        const MuscleLawClass *law = muscle_law_class(md->law);
+        ms->activation = law->init(model_law_params(md, md->law), ms->length, ms->excitation, &ms->law);
+        /* the isometric steady state at the initial pose and the settled neuron's voltage */
+        if (x->initial_settled && law->settle)
+            law->settle(&ms->law, ms->length, law->drive == MUSCLE_DRIVE_VOLTAGE ? ms->voltage : ms->excitation);
         ms->fiber_length = 0;
     }
     reactions_compute(s, &s->reactions); /* no step yet: zero forces */

@@ -13,6 +13,7 @@
 #include "model.h"
 #include "paper.h"
 #include "run.h"
+#include "sim.h"
 #include "test.h"
 #include "vec3.h"
 
@@ -133,4 +134,63 @@ static int test_pronation_return_time_constant(void) {
     return 0;
 }
 
-TEST_MAIN(test_criteria_agree_or_are_listed, test_paper_geometry_moment_arms, test_pronation_return_time_constant)
+/* scenes/biceps_impulse_physio.yaml: the paper's impulse under gravity on the real forearm.
+ * The paper's qualitative result in numbers (q = flexion; rise = q(6 s) - 90 deg):
+ *   holds 90 deg at rest:  |q - 90| < 0.1 deg while only the postural current acts (0-1 s);
+ *   rises:                 rise > 5 deg (the paper's figure shows a rise; its 50 deg is the
+ *                          weightless arm's);
+ *   without ringing:       q never falls while the impulse lasts (rate > -0.01 deg/s in 1-6 s), so
+ *                          no overshoot: a second-order response overshoots by
+ *                          exp(-pi z / sqrt(1 - z^2)), 0 only for damping ratio z >= 1;
+ *   holds:                 q moves by less than 2 % of the rise over the impulse's last second;
+ *   returns:               within 1 deg of 90 at the end, never more than 0.5 deg below 90 on the
+ *                          way (no swing through), every tension back within 5 % (or 0.5 N) of its
+ *                          value before the impulse. */
+static int test_physio_impulse(void) {
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/biceps_impulse_physio.yaml", NULL, 0, m, &err) == 0);
+    SimState *s = sim_create(m, &err);
+    ENSURE(s);
+    ENSURE(m->experiment.initial_settled && m->experiment.gravity[1] < -9);
+    double *T1 = calloc((size_t)m->nmuscles, sizeof *T1);
+    ENSURE(T1);
+    double rest_dev = 0, min_rate = 1e9, q_5 = 0, q_6 = 0, q_min_after = 1e9;
+    long n = (long)llround(m->experiment.duration / m->experiment.timestep);
+    for (long k = 0; k < n; k++) {
+        ENSURE(sim_step(s) == 0);
+        double q = RAD2DEG(s->flexion), t = s->time;
+        if (t <= 1.0 + 1e-9) {
+            rest_dev = fmax(rest_dev, fabs(q - 90));
+            for (int i = 0; i < m->nmuscles; i++) T1[i] = s->muscle[i].tension;
+        } else if (t <= 6.0 + 1e-9) {
+            min_rate = fmin(min_rate, RAD2DEG(s->flexion_rate));
+            if (t <= 5.0 + 1e-9) q_5 = q;
+            q_6 = q;
+        } else q_min_after = fmin(q_min_after, q);
+    }
+    double rise = q_6 - 90, q_end = RAD2DEG(s->flexion), worst_T = 0;
+    for (int i = 0; i < m->nmuscles; i++) {
+        double dT = fabs(s->muscle[i].tension - T1[i]);
+        if (dT > fmax(0.5, 0.05 * T1[i])) worst_T = fmax(worst_T, dT);
+    }
+    printf("  at rest |q - 90| <= %.4f deg; rise %.2f deg; slowest rate while rising %.4f deg/s; last second of "
+           "the impulse %.4f deg; end %.3f deg, lowest after %.3f deg; tensions off by %.3f N\n",
+           rest_dev, rise, min_rate, q_6 - q_5, q_end, q_min_after, worst_T);
+    ENSURE(rest_dev < 0.1);
+    ENSURE(rise > 5);
+    ENSURE(min_rate > -0.01);
+    ENSURE(fabs(q_6 - q_5) < 0.02 * rise);
+    ENSURE(fabs(q_end - 90) < 1.0);
+    ENSURE(q_min_after > 89.5);
+    ENSURE(worst_T == 0);
+    free(T1);
+    sim_destroy(s);
+    model_free(m);
+    free(m);
+    return 0;
+}
+
+TEST_MAIN(test_criteria_agree_or_are_listed, test_paper_geometry_moment_arms, test_pronation_return_time_constant,
+          test_physio_impulse)

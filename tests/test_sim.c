@@ -326,6 +326,40 @@ static int test_stop_impact_energy(void) {
     return stop_energy_case("hinge");
 }
 
+/* experiment.initial.settled: the neuron starts at rest + I R and the linear-hill muscle at its
+ * isometric steady state (Kpe x + TL ST(V)) / (1 + Kpe/Kse): the biceps at 27 nA (-73 mV) pulls
+ * ST(-73 mV) / 1.2 = 7.03 / 1.2 = 5.86 N from the first step on and keeps it (locked arm);
+ * unsettled, the same muscle starts from zero */
+static int test_initial_settled(void) {
+    const char *sets[] = {"experiment.gravity=[0,0,0]", "experiment.lock.flexion_deg=90", "experiment.lock.pronation_deg=0",
+                          "experiment.stimuli.s.neuron=biceps_radius_mn", "experiment.stimuli.s.amplitude_nA=27",
+                          "experiment.initial.settled=true"};
+    for (int settled = 1; settled >= 0; settled--) {
+        if (load("scenes/elbow.yaml", sets, settled ? 6 : 5)) return 1;
+        ElbowError err = {0, ""};
+        SimState *s = sim_create(&g_model, &err);
+        ENSURE(s);
+        int bi = model_find_muscle(&g_model, "biceps_radius");
+        const LinearHillParams *p = &s->muscle[bi].law.linear_hill.params;
+        double st = p->st_amplitude / (1 + exp(p->st_steepness * (p->st_x_offset - (-0.073))));
+        double T_ss = st / (1 + p->kpe / p->kse);
+        ENSURE(sim_step(s) == 0);
+        double T1 = s->muscle[bi].tension;
+        for (int k = 0; k < 499; k++) ENSURE(sim_step(s) == 0);
+        printf("  settled %d: closed form %.4f N; after 1 step %.4f N, after 500 %.4f N\n", settled, T_ss,
+               T1, s->muscle[bi].tension);
+        if (settled) {
+            ENSURE_NEAR(T_ss, 5.86, 0.01);
+            ENSURE_NEAR(T1, T_ss, 1e-6);
+            ENSURE_NEAR(s->muscle[bi].tension, T_ss, 1e-6);
+        } else {
+            ENSURE(T1 < 0.01 * T_ss);
+        }
+        sim_destroy(s);
+    }
+    return 0;
+}
+
 /* a locked elbow holding a weight: reaction force and moment from statics */
 static int test_static_load_reaction(void) {
     const char *sets[] = {"experiment.lock.flexion_deg=90", "experiment.lock.pronation_deg=0",
@@ -917,4 +951,5 @@ TEST_MAIN(test_load_profiles, test_table_lookup_matches_linear, test_default_mod
           test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
           test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
           test_determinism, test_muscle_neuron_faults, test_damping_bound, test_stops_at_180, test_warnings,
-          test_ode_handlers_once, test_stages_equal_step, test_stop_impact_energy)
+          test_ode_handlers_once, test_stages_equal_step, test_stop_impact_energy,
+          test_initial_settled)
