@@ -200,7 +200,7 @@ fi
 huge=(--set experiment.duration=1000000 --set experiment.timestep=0.00001 --set output.record_every=1)
 mkdir -p "$root/e"
 err=$("$elbowsim" run $S "${huge[@]}" --set "output.root=$root/e" 2>&1); rc=$?
-if [ "$rc" = 7 ] && [[ "$err" == *"pass --allow-large"* ]] && [[ "$err" == *"100000000002 CSV rows x 102 columns"* ]] && [ -z "$(ls -A "$root/e")" ]; then
+if [ "$rc" = 7 ] && [[ "$err" == *"pass --allow-large"* ]] && [[ "$err" == *"100000000002 CSV rows x 104 columns"* ]] && [ -z "$(ls -A "$root/e")" ]; then
   ok "a run larger than the free space is refused (exit 7, numbers, --allow-large), nothing written"
 else bad "huge run: rc $rc: $err"; fi
 "$elbowsim" run $S "${huge[@]}" --allow-large --no-plots --set "output.root=$root/e" --set output.name=huge > "$root/e.log" 2>&1 &
