@@ -134,6 +134,55 @@ static int test_pronation_return_time_constant(void) {
     return 0;
 }
 
+/* flexion-lock moment [N m] after one settled step of the physio scene at 90 deg with posture
+ * current I [nA] on the brachialis and no impulse: 0 when the posture balances the weight */
+static double posture_imbalance(double I) {
+    char cur[96];
+    snprintf(cur, sizeof cur, "experiment.stimuli.brachialis_posture.amplitude_nA=%.9g", I);
+    const char *sets[] = {"experiment.lock.flexion_deg=90", cur, "experiment.stimuli.biceps_radius_27nA.amplitude_nA=0",
+                          "experiment.stimuli.biceps_ulna_27nA.amplitude_nA=0"};
+    ElbowModel *m = calloc(1, sizeof *m);
+    ElbowError err = {0, ""};
+    double moment = NAN;
+    if (m && run_load_model("scenes/biceps_impulse_physio.yaml", sets, 4, m, &err) == 0) {
+        SimState *s = sim_create(m, &err);
+        if (s && sim_step(s) == 0) moment = s->reactions.flexion_stop_moment;
+        if (s) sim_destroy(s);
+        model_free(m);
+    }
+    free(m);
+    return moment;
+}
+
+/* the physio scene's postural current is the one that balances the forearm's weight at 90 deg
+ * (bisection on the flexion lock's moment), within 0.1 nA: a change of paths or masses moves
+ * it, and this test names the new value */
+static int test_physio_posture_balances_weight(void) {
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/biceps_impulse_physio.yaml", NULL, 0, m, &err) == 0);
+    double I_scene = NAN;
+    for (int j = 0; j < m->nstimuli; j++)
+        if (!strcmp(m->stimuli[j].name, "brachialis_posture")) I_scene = m->stimuli[j].amplitude;
+    model_free(m);
+    free(m);
+    ENSURE(!isnan(I_scene));
+    double lo = 0, hi = 100, mlo = posture_imbalance(lo), mhi = posture_imbalance(hi);
+    ENSURE(!isnan(mlo) && !isnan(mhi) && (mlo > 0) != (mhi > 0));
+    for (int k = 0; k < 30; k++) {
+        double mid = 0.5 * (lo + hi), mm = posture_imbalance(mid);
+        ENSURE(!isnan(mm));
+        if ((mm > 0) == (mlo > 0)) lo = mid, mlo = mm;
+        else hi = mid;
+    }
+    double I_bal = 0.5 * (lo + hi);
+    printf("  posture current balancing the weight at 90 deg: %.3f nA; the scene's brachialis_posture: %.3f nA%s\n",
+           I_bal, I_scene, fabs(I_bal - I_scene) > 0.1 ? "  <- set the scene to this value" : "");
+    ENSURE_NEAR(I_scene, I_bal, 0.1);
+    return 0;
+}
+
 /* scenes/biceps_impulse_physio.yaml: the paper's impulse under gravity on the real forearm.
  * The paper's qualitative result in numbers (q = flexion; rise = q(6 s) - 90 deg):
  *   holds 90 deg at rest:  |q - 90| < 0.1 deg while only the postural current acts (0-1 s);
@@ -193,4 +242,4 @@ static int test_physio_impulse(void) {
 }
 
 TEST_MAIN(test_criteria_agree_or_are_listed, test_paper_geometry_moment_arms, test_pronation_return_time_constant,
-          test_physio_impulse)
+          test_physio_posture_balances_weight, test_physio_impulse)
