@@ -79,3 +79,5 @@ model:
       wrap:
         - {body: ulna, center: [0.0, -0.208, -0.0026], axis: [0.0, 0.228, 0.016], radius: 0.009,
            after_point: 0, side: -1}
+output:
+  name: paper_geometry_arm   # the experiments that include this file name their own
