@@ -26,3 +26,10 @@ if(ELBOW_BUILD_TESTS)
   target_link_libraries(test_noalloc PRIVATE elbowsim_static)
   add_test(NAME test_noalloc COMMAND test_noalloc WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
+
+# steps per second of one scene (issue 16): build/bench/elbow_step_rate [--steps N] [SCENE];
+# bench/vs_mujoco.sh runs it against the MuJoCo harness in bench/mujoco/
+add_executable(elbow_step_rate step_rate.c)
+set_target_properties(elbow_step_rate PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(elbow_step_rate PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(elbow_step_rate PRIVATE elbowsim_static)

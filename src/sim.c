@@ -391,7 +391,12 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     fhi -= m->flexion_mid;
     plo -= m->pronation_mid;
     phi -= m->pronation_mid;
-    dBodyID H = s->body[d->humerus], U = s->body[d->ulna], R = s->body[d->radius];
+    /* The humerus is fixed: the joints hold the forearm to the static world (body 0) at the
+     * humerus's world points, and the humerus body (kinematic, never moving) is disabled, so
+     * dWorldStep steps two bodies instead of three and its Jacobian rows have one body each.
+     * The kinematic humerus had zero velocity and infinite mass, so its blocks of the constraint
+     * system were exact zeros: the motion is the same (bench/results.md, issue 16). */
+    dBodyID H = 0, U = s->body[d->ulna], R = s->body[d->radius];
     if (d->humeroulnar == HUMEROULNAR_BALL_AMOTOR) {
         s->joint_humeroulnar = dJointCreateBall(s->world, 0);
         dJointAttach(s->joint_humeroulnar, U, H);
@@ -432,6 +437,7 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         dJointSetHingeAxis(s->joint_radioulnar, pw[0], pw[1], pw[2]);
         set_stop_pair(s->joint_radioulnar, 1, 0, plo, phi);
     }
+    dBodyDisable(s->body[d->humerus]);
     /* the joints holding the forearm on the humerus report their forces */
     dJointID held[3];
     humerus_joints(s, held);
@@ -804,9 +810,28 @@ void sim_stage_loads(SimState *s) {
     apply_loads_and_damping(s, &s->power_loads);
 }
 
+/* The pronation-stop AMotor (ball_amotor) adds a constraint row only while the pronation is at
+ * or beyond a stop; inside the range it adds none but ODE still computes its Euler angles every
+ * step. It is switched off while the measured pronation (of the pose dWorldStep starts from,
+ * the same pose ODE tests its stops on) is more than SIM_PRONATION_STOP_MARGIN_RAD inside both
+ * stops: then it would add no row, so the step is the same without it. A disabled joint keeps
+ * its last feedback, as ODE leaves it for a joint without rows. */
+static void pronation_limit_enable(SimState *s) {
+    dJointID j = s->joint_pronation_limit;
+    if (!j) return;
+    const ElbowDef *d = &s->model->elbow;
+    const double q = s->pronation, margin = SIM_PRONATION_STOP_MARGIN_RAD;
+    int inside = !s->model->experiment.lock_pronation && d->pronation_max - d->pronation_min < 2 * ELBOW_PI &&
+                 q > d->pronation_min + margin && q < d->pronation_max - margin;
+    int on = dJointIsEnabled(j);
+    if (inside && on) dJointDisable(j);
+    else if (!inside && !on) dJointEnable(j);
+}
+
 void sim_stage_integrate(SimState *s) {
     const double dt = s->model->experiment.timestep;
     s->step_start_time = s->time;
+    pronation_limit_enable(s);
     dWorldStep(s->world, dt);
     s->step++;
     s->time = (double)s->step * dt;

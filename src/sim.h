@@ -51,6 +51,10 @@
  * (about 0.3 deg) before another entry is counted as a new stop impact, so that resting on a
  * stop (ERP lets it sink in and out by a hair each step) counts once */
 #define SIM_STOP_EXIT_RAD 0.005
+/* [rad] the pronation-stop AMotor is off while the pronation is more than this inside both
+ * stops (sim.c pronation_limit_enable): far above the difference between the measured angle
+ * and ODE's own (rounding), far below a stop's width */
+#define SIM_PRONATION_STOP_MARGIN_RAD 1e-3
 
 /* --------------------------------------------------------------- stages --- */
 
