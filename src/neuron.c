@@ -45,19 +45,26 @@ static double neuron_scaled_current(const NeuronParams *p, double current_nA) {
     return p->relative_size > 0.0 ? current_nA / p->relative_size : current_nA;
 }
 
-/* exact exponential step, eq. (2.1) with G = 1; tau <= 0 jumps to the steady state */
-double neuron_step(const NeuronParams *p, NeuronState *s, double current_nA, double dt_s) {
-    double i = neuron_scaled_current(p, current_nA);
+/* exp(-dt/tau) of eq. (2.1) for a step of dt_s > 0 (unused when tau <= 0: the step then jumps
+ * to the steady state) */
+double neuron_decay(const NeuronParams *p, double dt_s) {
     double dt_ms = dt_s * 1000.0;
-    if (dt_ms > 0.0) {
-        if (p->time_constant_ms > 0.0) {
-            double decay = exp(-dt_ms / p->time_constant_ms);
-            s->E_mV = s->E_mV * decay + i * (1.0 - decay);
-        } else {
-            s->E_mV = i;
-        }
-    }
+    return p->time_constant_ms > 0.0 ? exp(-dt_ms / p->time_constant_ms) : 0.0;
+}
+
+/* eq. (2.1) for a step of dt > 0 given by its decay factor (neuron_decay) */
+double neuron_step_decay(const NeuronParams *p, NeuronState *s, double current_nA, double decay) {
+    double i = neuron_scaled_current(p, current_nA);
+    if (p->time_constant_ms > 0.0) s->E_mV = s->E_mV * decay + i * (1.0 - decay);
+    else s->E_mV = i;
     return neuron_membrane_voltage(p, s);
+}
+
+/* exact exponential step, eq. (2.1) with G = 1; tau <= 0 jumps to the steady state; dt <= 0
+ * leaves the state as it is */
+double neuron_step(const NeuronParams *p, NeuronState *s, double current_nA, double dt_s) {
+    if (!(dt_s * 1000.0 > 0.0)) return neuron_membrane_voltage(p, s);
+    return neuron_step_decay(p, s, current_nA, neuron_decay(p, dt_s));
 }
 
 /* V_rest + E, mV */

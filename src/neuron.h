@@ -25,6 +25,12 @@ NeuronState neuron_init_state(void);
 /* exact step for constant current over dt: E <- E e^{-dt/tau} + (I/size)(1 - e^{-dt/tau});
  * I in nA, dt in s. Returns the new membrane voltage, V. */
 double neuron_step(const NeuronParams *p, NeuronState *s, double current_nA, double dt_s);
+/* the decay factor exp(-dt/tau) of one step of dt > 0 [s] (unused for tau <= 0): constant for a
+ * fixed step, so the simulator computes it once per neuron (sim_create) */
+double neuron_decay(const NeuronParams *p, double dt_s);
+/* neuron_step for a step of dt > 0 given by its decay factor (neuron_decay): bit for bit the same
+ * result, without the exp */
+double neuron_step_decay(const NeuronParams *p, NeuronState *s, double current_nA, double decay);
 /* absolute membrane potential V_rest + E, mV */
 double neuron_potential_mV(const NeuronParams *p, const NeuronState *s);
 /* membrane voltage (V_rest + E)/1000, V: what the identity adapter writes into ST() */

@@ -454,14 +454,18 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         s->neuron = calloc((size_t)m->nneurons, sizeof *s->neuron);
         s->neuron_current = calloc((size_t)m->nneurons, sizeof *s->neuron_current);
         s->input_current = calloc((size_t)m->nneurons, sizeof *s->input_current); /* 0 nA */
+        s->neuron_decay = malloc((size_t)m->nneurons * sizeof *s->neuron_decay);
     }
     if ((m->nmuscles && (!s->muscle || !s->input_excitation)) ||
-        (m->nneurons && (!s->neuron || !s->neuron_current || !s->input_current))) {
+        (m->nneurons && (!s->neuron || !s->neuron_current || !s->input_current || !s->neuron_decay))) {
         elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory for %d muscles", m->nmuscles);
         sim_destroy(s);
         return NULL;
     }
-    for (int k = 0; k < m->nneurons; k++) s->neuron[k] = neuron_init_state();
+    for (int k = 0; k < m->nneurons; k++) {
+        s->neuron[k] = neuron_init_state();
+        s->neuron_decay[k] = neuron_decay(&m->neurons[k].params, x->timestep);
+    }
     for (int i = 0; i < m->nmuscles; i++) s->input_excitation[i] = SIM_NO_OVERRIDE;
     double f0 = x->lock_flexion ? x->lock_flexion_value : x->initial_flexion;
     double p0 = x->lock_pronation ? x->lock_pronation_value : x->initial_pronation;
@@ -497,6 +501,7 @@ void sim_destroy(SimState *s) {
     free(s->neuron);
     free(s->neuron_current);
     free(s->input_current);
+    free(s->neuron_decay);
     free(s->input_excitation);
     if (s->world) {
         dWorldDestroy(s->world); /* destroys its bodies and joints */
@@ -841,16 +846,17 @@ void sim_stage_integrate(SimState *s) {
  * the step; the muscles see the result next step */
 void sim_stage_neurons(SimState *s) {
     const ElbowModel *m = s->model;
-    const double dt = m->experiment.timestep, t_start = s->step_start_time;
+    const double t_start = s->step_start_time;
     if (m->nneurons) {
         for (int k = 0; k < m->nneurons; k++)
             s->neuron_current[k] = s->input_current[k]; /* API input, 0 nA by default */
         for (int j = 0; j < m->nstimuli; j++)
             s->neuron_current[m->stimuli[j].neuron] += stimulus_current(&m->stimuli[j], t_start);
         /* the current is constant over the step and the neuron's update is its exact
-         * exponential solution, so one step of dt equals AnimatLab's sub-steps of 0.2 ms */
+         * exponential solution, so one step of dt equals AnimatLab's sub-steps of 0.2 ms; its
+         * decay factor exp(-dt/tau) is the same every step (sim_create computed it) */
         for (int k = 0; k < m->nneurons; k++)
-            neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt);
+            neuron_step_decay(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], s->neuron_decay[k]);
         for (int i = 0; i < m->nmuscles; i++) {
             const MuscleDef *md = &m->muscles[i];
             if (md->neuron < 0) continue;

@@ -145,6 +145,8 @@ typedef struct SimState {
     MuscleState *muscle;
     NeuronState *neuron;             /* stage neurons */
     double *neuron_current;          /* [nA] stage neurons: injected during the last step, per neuron */
+    double *neuron_decay;            /* exp(-dt/tau) of each neuron's step (neuron_decay), set by
+                                        sim_create: the step dt is constant */
 
     /* stage loads */
     double damping_torque[2];        /* [N m] flexion, pronation damping torques of the last step */

@@ -8,6 +8,7 @@
 #include "muscle.h"
 
 #include <math.h>
+#include <string.h>
 
 /* ---------------------------------------------------------------------------------------------
  * helpers
@@ -354,6 +355,26 @@ static int test_neuron_dt_independence(void) {
     return 0;
 }
 
+/* the simulator's step with the decay factor computed once (neuron_decay, neuron_step_decay) is
+ * neuron_step bit for bit, for any tau (tau <= 0: the jump to the steady state) */
+static int test_neuron_precomputed_decay(void) {
+    const double taus[] = {100.0, 3.7, 1e9, 0.0, -1.0}, dts[] = {0.001, 0.0002, 0.05};
+    for (int a = 0; a < 5; a++)
+        for (int b = 0; b < 3; b++) {
+            NeuronParams p = neuron_default_params();
+            p.time_constant_ms = taus[a];
+            p.relative_size = 1.7;
+            NeuronState x = neuron_init_state(), y = x;
+            double decay = neuron_decay(&p, dts[b]);
+            for (int i = 0; i < 300; i++) {
+                double I = 40.0 * sin(0.1 * i);
+                double vx = neuron_step(&p, &x, I, dts[b]), vy = neuron_step_decay(&p, &y, I, decay);
+                ENSURE(memcmp(&x.E_mV, &y.E_mV, sizeof x.E_mV) == 0 && memcmp(&vx, &vy, sizeof vx) == 0);
+            }
+        }
+    return 0;
+}
+
 /* ---------------------------------------------------------------------------------------------
  * 3. Thelen 2003 musculotendon unit
  * ------------------------------------------------------------------------------------------- */
@@ -696,7 +717,7 @@ static int test_hf_compliant_matches_rigid_ramp(void) {
 TEST_MAIN(test_lh_defaults, test_lh_isometric_steady_state, test_lh_time_constant, test_lh_output_clamp,
           test_lh_length_tension, test_lh_stimulus_tension, test_lh_rate_and_velocity,
           test_lh_end_to_end_neuron, test_lh_stability_bound, test_neuron_steady_state, test_neuron_time_constant,
-          test_neuron_dt_independence, test_hf_curve_knots, test_hf_fv_continuity, test_hf_hill_hyperbola,
+          test_neuron_dt_independence, test_neuron_precomputed_decay, test_hf_curve_knots, test_hf_fv_continuity, test_hf_hill_hyperbola,
           test_hf_rigid_pennation, test_hf_rigid_slack_tendon, test_hf_tendon_curve, test_hf_activation_time_constants,
           test_hf_activation_bounds, test_hf_compliant_equilibrium, test_hf_compliant_step_converges,
           test_hf_compliant_matches_rigid_ramp)
