@@ -259,10 +259,13 @@ const char *elbowsim_model_warning(const elbowsim_model *model, int index) {
 static void use_own_threading(elbowsim_sim *h) {
     dWorldSetStepThreadingImplementation(h->s->world, dThreadingImplementationGetFunctions(h->threading),
                                          h->threading);
+    /* energies, elevation and reactions when read (view_refresh, row_values), not every step */
+    h->s->lazy_readout = 1;
 }
 
 /* the views from the state (elbowsim_sim_view) */
 static void view_refresh(elbowsim_sim *h) {
+    sim_measure_derived(h->s); /* every reader of the state comes after a view_refresh */
     const SimState *s = h->s;
     double *v = h->view;
     v[VIEW_OFF_TIME] = s->time;
@@ -613,7 +616,10 @@ const char *elbowsim_model_column_name(const elbowsim_model *model, int column) 
 int elbowsim_model_record_every(const elbowsim_model *model) { return model ? model->m.output.record_every : -1; }
 
 /* output.c's row, unformatted */
-static void row_values(const SimState *s, double *out) { output_row_values(s, out); }
+static void row_values(SimState *s, double *out) {
+    sim_measure_derived(s);
+    output_row_values(s, out);
+}
 
 int elbowsim_sim_row(const elbowsim_sim *sim, double *out, int capacity) {
     if (!sim || !out || capacity < sim->model->ncolumns) return ELBOWSIM_ERR_ARGUMENT;

@@ -282,6 +282,9 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
     SimState *s = sim_create(m, err);
     if (!s) return run_model_end(m, NULL, err->code ? err->code : ELBOW_EXIT_INTERNAL);
+    /* the energies, elevation and reactions only on the steps that are recorded or drawn
+     * (sim_measure_derived before each reader below): the trajectory is the same */
+    s->lazy_readout = 1;
     int want_frames = opt->write_output && (m->render.enabled || opt->frames || opt->video);
     if (opt->write_output) {
         /* what the run will write; refused if it cannot fit (unless --allow-large) */
@@ -331,6 +334,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         while (frame < nframes && s->time + 0.5 * x->timestep >= (double)frame / m->render.fps) {
             char path[ELBOW_PATH_MAX + 240];
             snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
+            sim_measure_derived(s);
             if (render_draw(rd, m, s, err) || render_write_png(rd, path, err)) break;
             frame++;
             if (run_interrupted()) break;
@@ -349,12 +353,16 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         if (sim_step(s)) {
             status = RUN_FAILED;
             snprintf(message, sizeof message, "%s", s->fault_msg);
+            sim_measure_derived(s);
             if (opt->write_output) output_row(&out, s); /* the faulty state, for diagnosis */
             break;
         }
         res->max_residual = fmax(res->max_residual, fmax(s->residual_eq3, fmax(s->residual_eq4, s->residual_eq5)));
         res->max_axial = fmax(res->max_axial, fabs(s->residual_eq6));
-        if (opt->write_output && (s->step % every == 0 || k + 1 == nsteps) && output_row(&out, s)) write_failed = 1;
+        if (opt->write_output && (s->step % every == 0 || k + 1 == nsteps)) {
+            sim_measure_derived(s);
+            if (output_row(&out, s)) write_failed = 1;
+        }
         if (opt->write_output && s->time >= next_sync) {
             if (output_sync(&out, err)) write_failed = 1;
             next_sync = floor(s->time) + 1.0;
@@ -375,6 +383,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         snprintf(message, sizeof message, "%.590s", err->msg);
     }
     if (show_progress) fprintf(stderr, "\r%70s\r", "");
+    sim_measure_derived(s); /* the final state for the summary and metadata */
     res->wall_seconds = run_now_seconds() - t0;
     res->frames = frame;
     render_destroy(rd);

@@ -115,6 +115,7 @@ void sim_set_coordinates(SimState *s, double flexion, double pronation, double f
                          double pronation_rate) {
     const ElbowModel *m = s->model;
     const ElbowDef *d = &m->elbow;
+    sim_measure_derived(s); /* a lazy step's reactions belong to the pose before the move */
     ArmPose p;
     kinematics_pose(m, flexion, pronation, flexion_rate, pronation_rate, &p);
     const int roots[3] = {d->humerus, d->ulna, d->radius};
@@ -143,10 +144,15 @@ void sim_cache_poses(SimState *s) {
         v3_set(s->pose.w[i], w[0], w[1], w[2]);
     }
     kinematics_copy_welded(m, &s->pose);
-    sim_flexion_axis_world(s, s->pose.axis_flexion);
-    sim_pronation_axis_world(s, s->pose.axis_pronation);
-    sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, s->pose.trochlea);
-    sim_point_world(s, m->elbow.humerus, m->elbow.capitulum, s->pose.capitulum);
+    /* the axes and joint centres from the poses just cached (as sim_flexion_axis_world,
+     * sim_pronation_axis_world and sim_point_world compute them) */
+    const int h = root_of(s, m->elbow.humerus), u = root_of(s, m->elbow.ulna);
+    m3_mulv(s->pose.axis_flexion, s->pose.R[h], m->flexion_axis);
+    m3_mulv(s->pose.axis_pronation, s->pose.R[u], m->pronation_axis);
+    m3_mulv(s->pose.trochlea, s->pose.R[h], m->elbow.trochlea);
+    v3_add(s->pose.trochlea, s->pose.trochlea, s->pose.t[h]);
+    m3_mulv(s->pose.capitulum, s->pose.R[h], m->elbow.capitulum);
+    v3_add(s->pose.capitulum, s->pose.capitulum, s->pose.t[h]);
 }
 
 /* ------------------------------------------------------------------ paths --- */
@@ -212,7 +218,10 @@ static double body_kinetic(dBodyID b) {
     return 0.5 * mass.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * v3_dot(wb, Iw);
 }
 
-void sim_measure(SimState *s) {
+/* the measurements every step needs: the pose cache (the next step's geometry), the
+ * coordinates (conditional path points, stop impacts), the rates (damping, the work integral)
+ * and the joint residuals (the check stage's fault test) */
+static void measure_core(SimState *s) {
     const ElbowModel *m = s->model;
     sim_cache_poses(s);
     const ElbowDef *d = &m->elbow;
@@ -253,6 +262,13 @@ void sim_measure(SimState *s) {
     sim_cached_point(s, d->radius, d->druj, a, NULL);
     sim_cached_point(s, d->ulna, d->druj, c, NULL);
     s->residual_eq5 = v3_dist(a, c);
+}
+
+/* what only readers need: the forearm elevation and the energies (from the pose cache) */
+static void measure_readout(SimState *s) {
+    const ElbowModel *m = s->model;
+    const ElbowDef *d = &m->elbow;
+    double a[3];
     /* forearm elevation above the horizontal (plane normal to gravity; y if no gravity) */
     double up[3], fa[3];
     v3_scale(up, m->experiment.gravity, -1.0);
@@ -270,6 +286,18 @@ void sim_measure(SimState *s) {
     }
     s->kinetic_energy = ke;
     s->potential_energy = pe;
+}
+
+void sim_measure(SimState *s) {
+    measure_core(s);
+    measure_readout(s);
+}
+
+void sim_measure_derived(SimState *s) {
+    if (!s->derived_pending) return;
+    measure_readout(s);
+    reactions_compute(s, &s->reactions);
+    s->derived_pending = 0;
 }
 
 /* ----------------------------------------------------------------- build --- */
@@ -724,8 +752,8 @@ static int check_fault(SimState *s) {
     if (check_muscles_neurons(s)) return ELBOW_EXIT_SIM_FAULT;
     for (int i = 0; i < m->nbodies; i++) {
         if (!s->body[i]) continue;
-        const dReal *p = dBodyGetPosition(s->body[i]), *v = dBodyGetLinearVel(s->body[i]),
-                    *w = dBodyGetAngularVel(s->body[i]);
+        /* the body's state as the measure stage just copied it from ODE (sim_cache_poses) */
+        const double *p = s->pose.com[i], *v = s->pose.v[i], *w = s->pose.w[i];
         int finite = 1;
         double vmax = 0, wmax = 0;
         for (int k = 0; k < 3; k++) {
@@ -826,7 +854,7 @@ static void pronation_limit_enable(SimState *s) {
     if (!j) return;
     const ElbowDef *d = &s->model->elbow;
     const double q = s->pronation, margin = SIM_PRONATION_STOP_MARGIN_RAD;
-    int inside = !s->model->experiment.lock_pronation && d->pronation_max - d->pronation_min < 2 * ELBOW_PI &&
+    int inside = !s->pronation_stop_always_on && !s->model->experiment.lock_pronation && d->pronation_max - d->pronation_min < 2 * ELBOW_PI &&
                  q > d->pronation_min + margin && q < d->pronation_max - margin;
     int on = dJointIsEnabled(j);
     if (inside && on) dJointDisable(j);
@@ -870,8 +898,10 @@ void sim_stage_neurons(SimState *s) {
 
 void sim_stage_measure(SimState *s) {
     const double dt = s->model->experiment.timestep;
-    sim_measure(s);
-    reactions_compute(s, &s->reactions); /* joint reactions from the step's joint feedback */
+    measure_core(s);
+    s->derived_pending = 1;
+    if (!s->lazy_readout) sim_measure_derived(s); /* energies, elevation; joint reactions from
+                                                     the step's joint feedback */
     /* work: trapezoid of force . velocity over the step (the muscles' end-of-step half is
      * added at the next step, when their path speed is computed anyway) */
     double muscle_half = 0.5 * dt * (s->power_muscles + s->power_muscles_prev_end);

@@ -190,6 +190,17 @@ typedef struct SimState {
     int fault;                       /* nonzero once the state became non-finite or exploded */
     char fault_msg[512];             /* when, what, likely cause */
 
+    /* readout quantities (forearm_elevation, kinetic_energy, potential_energy, reactions):
+     * with lazy_readout 0 (the default) the measure stage computes them every step; with 1 it
+     * leaves them to sim_measure_derived, which a reader calls before reading them (the run
+     * driver on the steps it records, the API after stepping). derived_pending: a step was
+     * measured without them. The trajectory is the same either way: no stage reads them. */
+    int lazy_readout;
+    int derived_pending;
+    /* tests: 1 = never switch the pronation-stop AMotor off (sim.c pronation_limit_enable), the
+     * reference its switching is compared with */
+    int pronation_stop_always_on;
+
     /* profile: set profile_on (any time) to time each stage of sim_step into profile */
     int profile_on;
     SimProfile profile;
@@ -236,8 +247,9 @@ void sim_stage_loads(SimState *s);     /* ODE body forces and torques; load_forc
                                           damping_torque, power_loads */
 void sim_stage_integrate(SimState *s); /* dWorldStep; step, time, step_start_time */
 void sim_stage_neurons(SimState *s);   /* neuron, neuron_current, muscle[i] voltage, excitation */
-void sim_stage_measure(SimState *s);   /* coordinates, rates, residuals, energies, pose cache,
-                                          muscle_work, work_in */
+void sim_stage_measure(SimState *s);   /* coordinates, rates, residuals, pose cache, muscle_work,
+                                          work_in; energies, elevation and reactions unless
+                                          lazy_readout (then sim_measure_derived) */
 int sim_stage_check(SimState *s);      /* warning, at_stop; fault, fault_msg: 0 or ELBOW_EXIT_SIM_FAULT */
 /* the warnings since sim_create (or the API's reset) back to none */
 void sim_clear_warnings(SimState *s);
@@ -277,6 +289,9 @@ void sim_apply_excitation_overrides(SimState *s);
 void sim_cache_poses(SimState *s);
 /* recomputes the measured quantities from the ODE bodies (done by sim_step) */
 void sim_measure(SimState *s);
+/* computes the readout quantities of the last step if lazy_readout left them out (see
+ * SimState.lazy_readout); otherwise does nothing */
+void sim_measure_derived(SimState *s);
 /* places the mechanism at the given coordinates with the given rates (tests, initial pose) */
 void sim_set_coordinates(SimState *s, double flexion, double pronation, double flexion_rate,
                          double pronation_rate);

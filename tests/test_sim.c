@@ -871,9 +871,82 @@ static int test_ode_handlers_once(void) {
     return 0;
 }
 
+/* the measure stage with lazy_readout (energies, elevation, reactions only when
+ * sim_measure_derived is called) gives the eager step's trajectory bit for bit, and the readout
+ * quantities it computes on demand are the eager ones bit for bit */
+static int test_lazy_readout_equals_eager(void) {
+    const char *sets[] = {"experiment.stimuli.s.neuron=biceps_radius_mn", "experiment.stimuli.s.amplitude_nA=30",
+                          "experiment.stimuli.t.neuron=triceps_mn", "experiment.stimuli.t.amplitude_nA=20",
+                          "experiment.stimuli.t.start=0.5"};
+    if (load("scenes/elbow.yaml", sets, 5)) return 1;
+    ElbowError err = {0, ""};
+    SimState *a = sim_create(&g_model, &err), *b = sim_create(&g_model, &err);
+    ENSURE(a && b);
+    b->lazy_readout = 1;
+    int compared = 0;
+    for (int k = 1; k <= 1500; k++) {
+        ENSURE(sim_step(a) == 0 && sim_step(b) == 0);
+        ENSURE(memcmp(&a->flexion, &b->flexion, sizeof a->flexion) == 0);
+        ENSURE(memcmp(&a->pronation_rate, &b->pronation_rate, sizeof a->pronation_rate) == 0);
+        ENSURE(memcmp(&a->residual_eq5, &b->residual_eq5, sizeof a->residual_eq5) == 0);
+        ENSURE(memcmp(&a->work_in, &b->work_in, sizeof a->work_in) == 0);
+        ENSURE(b->derived_pending);
+        if (k % 7 == 0 || k == 1500) {
+            sim_measure_derived(b);
+            ENSURE(!b->derived_pending);
+            ENSURE(memcmp(&a->kinetic_energy, &b->kinetic_energy, sizeof a->kinetic_energy) == 0);
+            ENSURE(memcmp(&a->potential_energy, &b->potential_energy, sizeof a->potential_energy) == 0);
+            ENSURE(memcmp(&a->forearm_elevation, &b->forearm_elevation, sizeof a->forearm_elevation) == 0);
+            ENSURE(memcmp(&a->reactions, &b->reactions, sizeof a->reactions) == 0);
+            compared++;
+        }
+    }
+    ENSURE(a->kinetic_energy > 0 && a->reactions.humeroulnar.magnitude > 0 && compared == 215);
+    sim_destroy(a);
+    sim_destroy(b);
+    return 0;
+}
+
+/* switching the pronation-stop AMotor off while the pronation is inside its stops (sim.c
+ * pronation_limit_enable) does not change the motion: a pronation driven into its upper stop,
+ * held there and released, against the same run with the motor always on, bit for bit; the stop
+ * holds (within ERP's sinking) */
+static int test_pronation_stop_switching_exact(void) {
+    const char *sets[] = {"experiment.stimuli.p.neuron=pronator_teres_mn", "experiment.stimuli.p.amplitude_nA=60",
+                          "experiment.stimuli.p.end=0.8", "experiment.stimuli.q.neuron=supinator_mn",
+                          "experiment.stimuli.q.amplitude_nA=60", "experiment.stimuli.q.start=0.8",
+                          "experiment.gravity=[0, 0, 0]"};
+    if (load("scenes/elbow.yaml", sets, 7)) return 1;
+    ElbowError err = {0, ""};
+    SimState *a = sim_create(&g_model, &err), *b = sim_create(&g_model, &err);
+    ENSURE(a && b);
+    a->pronation_stop_always_on = 1;
+    double qmax = -1e9, qmin = 1e9;
+    int off_steps = 0;
+    for (int k = 0; k < 2000; k++) {
+        ENSURE(sim_step(a) == 0 && sim_step(b) == 0);
+        ENSURE(memcmp(&a->pronation, &b->pronation, sizeof a->pronation) == 0);
+        ENSURE(memcmp(&a->flexion, &b->flexion, sizeof a->flexion) == 0);
+        ENSURE(memcmp(&a->reactions, &b->reactions, sizeof a->reactions) == 0);
+        off_steps += !dJointIsEnabled(b->joint_pronation_limit);
+        qmax = fmax(qmax, b->pronation);
+        qmin = fmin(qmin, b->pronation);
+    }
+    printf("  pronation %.2f..%.2f deg (stops %.0f, %.0f), stop motor off %d of 2000 steps, %ld stop impacts\n",
+           RAD2DEG(qmin), RAD2DEG(qmax), RAD2DEG(g_model.elbow.pronation_min), RAD2DEG(g_model.elbow.pronation_max),
+           off_steps, b->warning[SIM_WARN_STOP_IMPACT].count);
+    ENSURE(qmax >= g_model.elbow.pronation_max && qmax < g_model.elbow.pronation_max + DEG2RAD(1.0));
+    ENSURE(b->warning[SIM_WARN_STOP_IMPACT].count >= 1);
+    ENSURE(off_steps > 100 && off_steps < 1900); /* both regimes were exercised */
+    sim_destroy(a);
+    sim_destroy(b);
+    return 0;
+}
+
 TEST_MAIN(test_load_profiles, test_table_lookup_matches_linear, test_default_model_segments,
           test_gravity_sign, test_pronation_sign, test_two_dof_ball_amotor, test_two_dof_hinge,
           test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
           test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
           test_determinism, test_muscle_neuron_faults, test_damping_bound, test_stops_at_180, test_warnings,
-          test_ode_handlers_once, test_stages_equal_step)
+          test_ode_handlers_once, test_stages_equal_step, test_lazy_readout_equals_eager,
+          test_pronation_stop_switching_exact)
