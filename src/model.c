@@ -288,7 +288,4 @@ int model_derive(ElbowModel *m, ElbowError *err) {
     return check_damping(m, err);
 }
 
-int model_body_root(const ElbowModel *m, int body) {
-    while (body >= 0 && m->bodies[body].weld_to >= 0) body = m->bodies[body].weld_to;
-    return body;
-}
+/* model_body_root: inline in model.h (the path stage asks it for every point of every step) */

@@ -280,6 +280,9 @@ void *model_law_params_mut(MuscleDef *md, int law);
 MuscleDef model_default_muscle(void);
 int model_find_muscle(const ElbowModel *m, const char *name);
 /* the body a welded body moves with (itself if not welded) */
-int model_body_root(const ElbowModel *m, int body);
+static inline int model_body_root(const ElbowModel *m, int body) {
+    while (body >= 0 && m->bodies[body].weld_to >= 0) body = m->bodies[body].weld_to;
+    return body;
+}
 
 #endif

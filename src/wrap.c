@@ -7,6 +7,7 @@
  * on. In the cylinder frame (axis z, radius r) with the end points' projections p, q at
  * distances dp, dq from the axis:
  *     T1 at angle(p) + s acos(r/dp),  T2 at angle(q) - s acos(r/dq),   s = side (+1/-1)
+ *     (computed as rotations of p and q by those angles' cosines and sines: one atan2 per wrap)
  *     planar length  l = |p - T1| + r * sweep + |T2 - q|,  sweep in [0, 2 pi) in direction s
  *     3D length      L = sqrt(l^2 + (zq - zp)^2)        (the unrolled cylinder is a plane)
  * and the axial coordinate varies linearly with the unrolled arc length.
@@ -61,35 +62,46 @@ static void from_cyl(const WrapDef *w, const double c[3], double p[3]) {
 }
 
 static void cylinder_solve(const WrapDef *w, const double Pref[3], const double Qref[3], WrapResult *out) {
-    const double r = w->radius;
+    const double r = w->radius, r2 = r * r;
     double P[3], Q[3];
     to_cyl(w, Pref, P);
     to_cyl(w, Qref, Q);
-    double dp = hypot(P[0], P[1]), dq = hypot(Q[0], Q[1]);
-    if (dp <= r || dq <= r) return; /* an end inside the cylinder: leave it straight */
+    const double dp2 = P[0] * P[0] + P[1] * P[1], dq2 = Q[0] * Q[0] + Q[1] * Q[1];
+    if (dp2 <= r2 || dq2 <= r2) return; /* an end inside the cylinder: leave it straight */
     /* The path turns about the axis in the direction `side`: travel = the angle from P to
      * Q in that direction. It touches the cylinder when the travel exceeds the two tangent
      * angles (below pi that is exactly when the straight line would cut the cylinder;
      * above pi the straight line passes on the other side, so the muscle is held round
      * the cylinder's side). More than three quarters of a turn means the ends have
-     * rotated past each other and the muscle slips off (a tendon does not coil). */
-    double side = w->side >= 0 ? 1.0 : -1.0;
-    double ap = atan2(P[1], P[0]), aq = atan2(Q[1], Q[0]);
-    double travel = fmod(side * (aq - ap), 2 * ELBOW_PI);
-    if (travel < 0) travel += 2 * ELBOW_PI;
-    double alpha_p = acos(r / dp), alpha_q = acos(r / dq);
-    double sweep = travel - alpha_p - alpha_q;
-    if (sweep <= 0 || travel > WRAP_MAX_CYLINDER_TRAVEL) return;
-    double th1 = ap + side * alpha_p;
-    double l1 = sqrt(dp * dp - r * r), l2 = sqrt(dq * dq - r * r), la = r * sweep;
+     * rotated past each other and the muscle slips off (a tendon does not coil).
+     * Without angles (one atan2 in all): cos(travel) dp dq = P.Q = c and
+     * sin(travel) dp dq = side (P x Q)_z = sn; the tangent angles alpha have cos = r/d and
+     * sin = l/d with l = sqrt(d^2 - r^2), the straight length to the tangent point. */
+    const double side = w->side >= 0 ? 1.0 : -1.0;
+    const double c = P[0] * Q[0] + P[1] * Q[1], sn = side * (P[0] * Q[1] - P[1] * Q[0]);
+    if (sn < 0 && c > 0) return; /* travel in (3 pi/2, 2 pi): slipped off */
+    const double l1 = sqrt(dp2 - r2), l2 = sqrt(dq2 - r2);
+    /* travel <= alpha_p + alpha_q (< pi): no contact; travel > pi (sn < 0) always wraps; in
+     * [0, pi] compare cosines: cos(alpha_p + alpha_q) dp dq = r^2 - l1 l2 */
+    if (sn >= 0 && c >= r2 - l1 * l2) return;
+    /* tangent points: p turned by side alpha_p and q by -side alpha_q, scaled to radius r:
+     * T1 = (r/dp^2) (r p + side l1 p_perp), T2 = (r/dq^2) (r q - side l2 q_perp), perp(x, y) = (-y, x) */
+    const double kp = r / dp2, kq = r / dq2;
+    const double t1x = kp * (r * P[0] - side * l1 * P[1]), t1y = kp * (r * P[1] + side * l1 * P[0]);
+    const double t2x = kq * (r * Q[0] + side * l2 * Q[1]), t2y = kq * (r * Q[1] - side * l2 * Q[0]);
+    /* sweep = the arc from T1 to T2 in direction side, in (0, 3 pi/2] */
+    const double cc = t1x * t2x + t1y * t2y;
+    double sweep = atan2(side * (t1x * t2y - t1y * t2x), cc);
+    if (sweep < 0) sweep = cc > 0 ? 0.0 : sweep + 2 * ELBOW_PI; /* (a rounding below 0 is 0) */
+    double la = r * sweep;
     double l = l1 + la + l2, dz = Q[2] - P[2];
     double z1 = P[2] + dz * l1 / l, z2 = P[2] + dz * (l1 + la) / l;
     double c1[3], c2[3];
-    v3_set(c1, r * cos(th1), r * sin(th1), z1);
-    v3_set(c2, r * cos(th1 + side * sweep), r * sin(th1 + side * sweep), z2);
+    v3_set(c1, t1x, t1y, z1);
+    v3_set(c2, t2x, t2y, z2);
     from_cyl(w, c1, out->t1);
     from_cyl(w, c2, out->t2);
-    out->arc_length = hypot(la, z2 - z1);
+    out->arc_length = sqrt(la * la + (z2 - z1) * (z2 - z1));
     out->wraps = 1;
 }
 
