@@ -33,3 +33,10 @@ add_executable(elbow_step_rate step_rate.c)
 set_target_properties(elbow_step_rate PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(elbow_step_rate PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(elbow_step_rate PRIVATE elbowsim_static)
+
+# many simulations at once against the thread count (issue 16, elbowsim_sims_step):
+# build/bench/elbow_sims_rate [--sims K] [--steps N] [--threads 1,2,4]
+add_executable(elbow_sims_rate sims_rate.c)
+set_target_properties(elbow_sims_rate PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(elbow_sims_rate PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(elbow_sims_rate PRIVATE elbowsim_static)

@@ -1,6 +1,6 @@
 /* elbow_step_rate: steps per second of one scene, for bench/vs_mujoco.sh and callgrind (issue 16).
  *
- *   build/bench/elbow_step_rate [--steps N] [--profile] [SCENE] [--set key=value ...]
+ *   build/bench/elbow_step_rate [--steps N] [--profile] [--eager] [SCENE] [--set key=value ...]
  *
  * Loads SCENE (default scenes/elbow.yaml), builds a fresh simulation and times N calls of
  * sim_step (default 1,000,000, as the MuJoCo harness in bench/mujoco does), printing
@@ -8,7 +8,8 @@
  * Only the step loop is timed (not loading). The loop is the function step_loop, so
  * `valgrind --tool=callgrind --toggle-collect=step_loop` counts the instructions of the steps
  * alone; bench/vs_mujoco.sh divides them by N. --profile also prints sim_step's own per-stage
- * times (SimState.profile_on, sim.h). */
+ * times (SimState.profile_on, sim.h). The steps are those of `elbowsim run` between recorded rows
+ * (SimState.lazy_readout); --eager also computes the energies and reactions every step. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,17 +40,18 @@ __attribute__((noinline)) long step_loop(SimState *s, long n) {
 
 int main(int argc, char **argv) {
     long nsteps = 1000000;
-    int profile = 0;
+    int profile = 0, eager = 0;
     const char *scene = ELBOW_SOURCE_DIR "/scenes/elbow.yaml";
     const char *ov[64];
     int nov = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--steps") && i + 1 < argc) nsteps = atol(argv[++i]);
         else if (!strcmp(argv[i], "--profile")) profile = 1;
+        else if (!strcmp(argv[i], "--eager")) eager = 1;
         else if (!strcmp(argv[i], "--set") && i + 1 < argc && nov < 64) ov[nov++] = argv[++i];
         else if (argv[i][0] != '-') scene = argv[i];
         else {
-            fprintf(stderr, "usage: %s [--steps N] [--profile] [SCENE] [--set key=value ...]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--steps N] [--profile] [--eager] [SCENE] [--set key=value ...]\n", argv[0]);
             return 2;
         }
     }
@@ -65,6 +67,9 @@ int main(int argc, char **argv) {
         return err.code ? err.code : 1;
     }
     s->profile_on = profile;
+    /* as `elbowsim run` steps between recorded rows: the readout quantities (energies,
+     * elevation, reactions) are left to sim_measure_derived; --eager computes them every step */
+    s->lazy_readout = !eager;
     double t0 = now_s();
     long done = step_loop(s, nsteps);
     double wall = now_s() - t0;

@@ -741,3 +741,59 @@ int elbowsim_sim_render(elbowsim_sim *sim, int width, int height, const char *vi
     }
     return 0;
 }
+
+/* --------------------------------------------- added in API version 3 --- */
+
+typedef struct {
+    elbowsim_sim *const *sims;
+    int nsims;
+    long nsteps;
+    int next;          /* the next simulation to take (under lock) */
+    int faults;        /* simulations that stopped at a fault */
+    int init_failed;   /* workers whose elbowsim_thread_init failed */
+    pthread_mutex_t lock;
+} SimsBatch;
+
+static void *sims_worker(void *arg) {
+    SimsBatch *b = arg;
+    int ok = elbowsim_thread_init() == 0; /* ODE's per-thread data, before any step */
+    for (;;) {
+        pthread_mutex_lock(&b->lock);
+        if (!ok) b->init_failed++;
+        int i = ok && b->next < b->nsims ? b->next++ : -1;
+        pthread_mutex_unlock(&b->lock);
+        if (i < 0) break;
+        if (elbowsim_sim_step(b->sims[i], b->nsteps) == ELBOWSIM_ERR_SIM_FAULT) {
+            pthread_mutex_lock(&b->lock);
+            b->faults++;
+            pthread_mutex_unlock(&b->lock);
+        }
+    }
+    if (ok) dCleanupODEAllDataForThread();
+    return NULL;
+}
+
+int elbowsim_sims_step(elbowsim_sim *const *sims, int nsims, long nsteps, int nthreads) {
+    if (!sims || nsims < 0 || nsteps < 0 || nthreads < 1 || nthreads > 256) return ELBOWSIM_ERR_ARGUMENT;
+    for (int i = 0; i < nsims; i++) {
+        if (!sims[i]) return ELBOWSIM_ERR_ARGUMENT;
+        for (int j = 0; j < i; j++)
+            if (sims[j] == sims[i]) return ELBOWSIM_ERR_ARGUMENT;
+    }
+    if (nsims == 0) return 0;
+    SimsBatch b = {sims, nsims, nsteps, 0, 0, 0, PTHREAD_MUTEX_INITIALIZER};
+    int nt = nthreads < nsims ? nthreads : nsims;
+    pthread_t tid[256];
+    int started = 0;
+    /* the workers wait at the lock until every thread has started, so that a failed start
+     * leaves every simulation unstepped */
+    pthread_mutex_lock(&b.lock);
+    for (; started < nt; started++)
+        if (pthread_create(&tid[started], NULL, sims_worker, &b)) break;
+    if (started < nt) b.next = nsims; /* nothing left to take: the started workers return */
+    pthread_mutex_unlock(&b.lock);
+    for (int t = 0; t < started; t++) pthread_join(tid[t], NULL);
+    if (started < nt) return ELBOWSIM_ERR_INTERNAL;
+    if (b.init_failed && b.next < nsims) return ELBOWSIM_ERR_INTERNAL; /* no worker could step */
+    return b.faults ? ELBOWSIM_ERR_SIM_FAULT : 0;
+}

@@ -802,4 +802,61 @@ static int test_threads(void) {
     return 0;
 }
 
-TEST_MAIN(test_version, test_load_error_fields, test_model_queries, test_reset_is_bit_identical, test_api_matches_run_csv, test_misuse, test_neuron_current, test_load_inputs_equal_scene_loads, test_excitation_override, test_fault, test_warnings, test_record_matches_run_csv, test_views, test_moment_arms_match_table, test_render_rgb, test_threads)
+/* elbowsim_sims_step: six simulations of two models with different inputs on 1, 2 and 4
+ * threads give, each, the rows of stepping it alone, bit for bit; a faulting one is reported
+ * and does not stop the others; bad arguments step nothing */
+static int test_sims_step(void) {
+    const char *hov[] = {"model.muscle_defaults.law=hill-flv"};
+    elbowsim_model *m[2] = {load("scenes/elbow.yaml", NULL, 0), load("scenes/elbow.yaml", hov, 1)};
+    ENSURE(m[0] && m[1]);
+    const int n = 6, nc = elbowsim_model_column_count(m[0]);
+    ENSURE(nc == elbowsim_model_column_count(m[1]));
+    double *ref = calloc((size_t)n * (size_t)nc, sizeof *ref), *got = calloc((size_t)nc, sizeof *got);
+    ENSURE(ref && got);
+    elbowsim_sim *s[6];
+    for (int k = 0; k < n; k++) { /* the reference: each alone, in this thread */
+        ENSURE(elbowsim_sim_create(m[k % 2], &s[k], NULL) == 0);
+        ENSURE(elbowsim_sim_set_neuron_current(s[k], 0, 5.0 * k) == 0);
+        ENSURE(elbowsim_sim_step(s[k], 1500) == 0);
+        ENSURE(elbowsim_sim_row(s[k], ref + (size_t)k * nc, nc) == 0);
+    }
+    ENSURE(memcmp(ref, ref + (size_t)2 * nc, (size_t)nc * sizeof *ref) != 0); /* inputs differ */
+    const int threads[3] = {1, 2, 4};
+    for (int t = 0; t < 3; t++) {
+        for (int k = 0; k < n; k++) {
+            ENSURE(elbowsim_sim_reset(s[k]) == 0);
+            ENSURE(elbowsim_sim_set_neuron_current(s[k], 0, 5.0 * k) == 0);
+        }
+        ENSURE(elbowsim_sims_step(s, n, 1500, threads[t]) == 0);
+        for (int k = 0; k < n; k++) {
+            ENSURE(elbowsim_sim_step_count(s[k]) == 1500);
+            ENSURE(elbowsim_sim_row(s[k], got, nc) == 0);
+            ENSURE(memcmp(got, ref + (size_t)k * nc, (size_t)nc * sizeof *got) == 0);
+        }
+    }
+    /* a fault in one: the others still step */
+    for (int k = 0; k < n; k++) ENSURE(elbowsim_sim_reset(s[k]) == 0);
+    double huge[3] = {1e5, 1e5, 0}, pt[3] = {0.0, -0.2, 0.0};
+    ENSURE(elbowsim_sim_set_body_force(s[3], elbowsim_model_index(m[1], ELBOWSIM_BODY, "ulna"), pt, huge) == 0);
+    ENSURE(elbowsim_sims_step(s, n, 200, 3) == ELBOWSIM_ERR_SIM_FAULT);
+    ENSURE(elbowsim_sim_fault(s[3])[0] != '\0');
+    for (int k = 0; k < n; k++)
+        if (k != 3) ENSURE(elbowsim_sim_step_count(s[k]) == 200 && elbowsim_sim_fault(s[k])[0] == '\0');
+    /* misuse: nothing is stepped */
+    elbowsim_sim *dup[2] = {s[0], s[0]}, *nul[2] = {s[0], NULL};
+    ENSURE(elbowsim_sims_step(dup, 2, 10, 2) == ELBOWSIM_ERR_ARGUMENT);
+    ENSURE(elbowsim_sims_step(nul, 2, 10, 2) == ELBOWSIM_ERR_ARGUMENT);
+    ENSURE(elbowsim_sims_step(s, n, 10, 0) == ELBOWSIM_ERR_ARGUMENT);
+    ENSURE(elbowsim_sims_step(s, n, -1, 1) == ELBOWSIM_ERR_ARGUMENT);
+    ENSURE(elbowsim_sims_step(NULL, 1, 10, 1) == ELBOWSIM_ERR_ARGUMENT);
+    ENSURE(elbowsim_sim_step_count(s[0]) == 200);
+    ENSURE(elbowsim_sims_step(s, 0, 10, 2) == 0);
+    for (int k = 0; k < n; k++) elbowsim_sim_destroy(s[k]);
+    free(ref);
+    free(got);
+    elbowsim_model_free(m[0]);
+    elbowsim_model_free(m[1]);
+    return 0;
+}
+
+TEST_MAIN(test_version, test_load_error_fields, test_model_queries, test_reset_is_bit_identical, test_api_matches_run_csv, test_misuse, test_neuron_current, test_load_inputs_equal_scene_loads, test_excitation_override, test_fault, test_warnings, test_record_matches_run_csv, test_views, test_moment_arms_match_table, test_render_rgb, test_threads, test_sims_step)

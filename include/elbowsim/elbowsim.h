@@ -41,7 +41,7 @@ extern "C" {
 #endif
 
 /* the interface revision: bumped whenever a declaration below changes */
-#define ELBOWSIM_API_VERSION 2
+#define ELBOWSIM_API_VERSION 3
 
 /* return codes (equal to the CLI's exit codes) */
 enum {
@@ -309,6 +309,21 @@ ELBOW_API int elbowsim_model_moment_arms(const elbowsim_model *model, ElbowCoord
  * or a build without the renderer). */
 ELBOW_API int elbowsim_sim_render(elbowsim_sim *sim, int width, int height, const char *view, unsigned char *rgb,
                                   long capacity);
+
+/* --------------------------------------------- added in API version 3 --- */
+
+/* steps nsims independent simulations nsteps steps each (elbowsim_sim_step) on nthreads worker
+ * threads (1..256; more threads than simulations are not started): the simulations of a sweep
+ * or of many models at once. Each worker prepares itself with elbowsim_thread_init and takes
+ * the next simulation not yet stepped; every simulation is stepped by one thread only, so the
+ * result of each is bit for bit that of stepping it alone. The simulations may come from
+ * different models; no simulation may appear twice, and none may be used by another thread
+ * during the call. Returns 0 when every simulation took its steps, ELBOWSIM_ERR_SIM_FAULT when
+ * one or more stopped at a fault (see elbowsim_sim_fault of each; the others still took theirs),
+ * ELBOWSIM_ERR_ARGUMENT for a bad argument (nothing stepped) or ELBOWSIM_ERR_INTERNAL when a
+ * thread could not be started (nothing stepped). Throughput grows with the cores that are
+ * free: bench/results.md has it against the thread count. */
+ELBOW_API int elbowsim_sims_step(elbowsim_sim *const *sims, int nsims, long nsteps, int nthreads);
 
 #ifdef __cplusplus
 }
