@@ -148,17 +148,23 @@ LinearHillStability linear_hill_stability(const LinearHillParams *p, double dt_s
 }
 
 /* the AnimatLab update with a given lengthening speed */
-static double linear_hill_advance(const LinearHillParams *p, LinearHillState *s, double length_m,
-                                  double velocity, double voltage_V, double dt_s) {
-    /* displacement (unclipped) and active force */
+/* the step with the active force a = length-tension x stimulus-tension already computed */
+static double linear_hill_advance_active(const LinearHillParams *p, LinearHillState *s, double length_m,
+                                         double velocity, double a, double dt_s) {
+    /* displacement (unclipped) */
     double x = length_m - p->rest_length;
-    double a = linear_hill_length_tension(p, length_m) * linear_hill_stimulus_tension(p, voltage_V);
     /* forward Euler on the internal tension */
     if (dt_s > 0.0) {
         s->tension_internal += linear_hill_tension_rate(p, s->tension_internal, x, velocity, a) * dt_s;
     }
     s->length_prev = length_m;
     return linear_hill_output_tension(p, s->tension_internal);
+}
+
+static double linear_hill_advance(const LinearHillParams *p, LinearHillState *s, double length_m,
+                                  double velocity, double voltage_V, double dt_s) {
+    double a = linear_hill_length_tension(p, length_m) * linear_hill_stimulus_tension(p, voltage_V);
+    return linear_hill_advance_active(p, s, length_m, velocity, a, dt_s);
 }
 
 /* AnimatLab step: velocity from the backward difference of the path length */
@@ -232,9 +238,11 @@ static double lh_step(const void *params, void *state, double length_m, double s
     (void)speed_mps;
     LinearHillLawState *s = state;
     const LinearHillParams *p = &s->params;
-    double T = linear_hill_step(p, &s->state, length_m, voltage_V, dt_s);
-    double st = linear_hill_stimulus_tension(p, voltage_V);
-    out->active_force = linear_hill_length_tension(p, length_m) * st;
+    /* linear_hill_step, with the active force computed once for the step and the output */
+    double a = linear_hill_length_tension(p, length_m) * linear_hill_stimulus_tension(p, voltage_V);
+    double v = dt_s > 0.0 ? (length_m - s->state.length_prev) / dt_s : 0.0;
+    double T = linear_hill_advance_active(p, &s->state, length_m, v, a, dt_s);
+    out->active_force = a;
     /* neural drive: where the voltage sits between the curve's lower limit (rest) and its
      * midpoint (half of the stimulus-tension amplitude), 0..1 */
     double v0 = p->st_use_limits ? p->st_lower_limit : p->st_x_offset - 0.06;
