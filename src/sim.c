@@ -183,7 +183,7 @@ int path_polyline(const SimState *s, int i, double (*out)[3], int max) {
 /* ------------------------------------------------------------- measurement --- */
 
 /* decomposes a relative rotation M (reference frame) in the orthonormal basis (a, b, c):
- * M = Rot(c, z) Rot(b, y) Rot(a, x); returns x, y, z */
+ * M = Rot(c, z) Rot(b, y) Rot(a, x); returns x, and y, z unless NULL (not computed then) */
 static void euler_cba(const double M[9], const double a[3], const double b[3], const double c[3],
                       double *x, double *y, double *z) {
     const double *E[3] = {a, b, c};
@@ -192,9 +192,9 @@ static void euler_cba(const double M[9], const double a[3], const double b[3], c
         m3_mulv(col, M, E[j]);
         for (int i = 0; i < 3; i++) K[3 * i + j] = v3_dot(E[i], col);
     }
-    *y = -asin(fmax(-1.0, fmin(1.0, K[6])));
+    if (y) *y = -asin(fmax(-1.0, fmin(1.0, K[6])));
     *x = atan2(K[7], K[8]);
-    *z = atan2(K[3], K[0]);
+    if (z) *z = atan2(K[3], K[0]);
 }
 
 /* angle in [-pi, pi) */
@@ -242,9 +242,9 @@ static void measure_core(SimState *s) {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) RT[3 * i + j] = Ru[3 * j + i];
     m3_mul(M, RT, Rr);
-    double e2[3], px, py, pz;
+    double e2[3], px;
     v3_cross(e2, m->pronation_axis, m->radius_ref_dir);
-    euler_cba(M, m->pronation_axis, m->radius_ref_dir, e2, &px, &py, &pz);
+    euler_cba(M, m->pronation_axis, m->radius_ref_dir, e2, &px, NULL, NULL); /* pronation only */
     s->pronation = s->pose.pronation = m->pronation_mid + wrap_pi(d->mesh_pronation + px - m->pronation_mid);
     /* rates */
     const double *fw = s->pose.axis_flexion, *pw = s->pose.axis_pronation;
