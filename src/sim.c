@@ -1,7 +1,8 @@
 /* The ODE elbow: building the mechanism, the staged step, and what is measured.
  *
  * Mechanism (paper section V). Humerus fixed (an ODE kinematic body at the configured
- * pose). Constraint rows, counted so that exactly two degrees of freedom remain and no row
+ * pose, disabled: the joints attach the forearm to ODE's static world at the humerus's world
+ * points, so dWorldStep steps the ulna and the radius only). Constraint rows, counted so that exactly two degrees of freedom remain and no row
  * is redundant (12 coordinates of ulna + radius, 10 independent rows):
  *
  *   ball_amotor (the paper's eqs. 3-6):
