@@ -259,10 +259,13 @@ const char *elbowsim_model_warning(const elbowsim_model *model, int index) {
 static void use_own_threading(elbowsim_sim *h) {
     dWorldSetStepThreadingImplementation(h->s->world, dThreadingImplementationGetFunctions(h->threading),
                                          h->threading);
+    /* energies, elevation and reactions when read (view_refresh, row_values), not every step */
+    h->s->lazy_readout = 1;
 }
 
 /* the views from the state (elbowsim_sim_view) */
 static void view_refresh(elbowsim_sim *h) {
+    sim_measure_derived(h->s); /* every reader of the state comes after a view_refresh */
     const SimState *s = h->s;
     double *v = h->view;
     v[VIEW_OFF_TIME] = s->time;
@@ -613,7 +616,10 @@ const char *elbowsim_model_column_name(const elbowsim_model *model, int column) 
 int elbowsim_model_record_every(const elbowsim_model *model) { return model ? model->m.output.record_every : -1; }
 
 /* output.c's row, unformatted */
-static void row_values(const SimState *s, double *out) { output_row_values(s, out); }
+static void row_values(SimState *s, double *out) {
+    sim_measure_derived(s);
+    output_row_values(s, out);
+}
 
 int elbowsim_sim_row(const elbowsim_sim *sim, double *out, int capacity) {
     if (!sim || !out || capacity < sim->model->ncolumns) return ELBOWSIM_ERR_ARGUMENT;
@@ -734,4 +740,60 @@ int elbowsim_sim_render(elbowsim_sim *sim, int width, int height, const char *vi
         rgb[3 * i + 2] = px[4 * i + 2];
     }
     return 0;
+}
+
+/* --------------------------------------------- added in API version 3 --- */
+
+typedef struct {
+    elbowsim_sim *const *sims;
+    int nsims;
+    long nsteps;
+    int next;          /* the next simulation to take (under lock) */
+    int faults;        /* simulations that stopped at a fault */
+    int init_failed;   /* workers whose elbowsim_thread_init failed */
+    pthread_mutex_t lock;
+} SimsBatch;
+
+static void *sims_worker(void *arg) {
+    SimsBatch *b = arg;
+    int ok = elbowsim_thread_init() == 0; /* ODE's per-thread data, before any step */
+    for (;;) {
+        pthread_mutex_lock(&b->lock);
+        if (!ok) b->init_failed++;
+        int i = ok && b->next < b->nsims ? b->next++ : -1;
+        pthread_mutex_unlock(&b->lock);
+        if (i < 0) break;
+        if (elbowsim_sim_step(b->sims[i], b->nsteps) == ELBOWSIM_ERR_SIM_FAULT) {
+            pthread_mutex_lock(&b->lock);
+            b->faults++;
+            pthread_mutex_unlock(&b->lock);
+        }
+    }
+    if (ok) dCleanupODEAllDataForThread();
+    return NULL;
+}
+
+int elbowsim_sims_step(elbowsim_sim *const *sims, int nsims, long nsteps, int nthreads) {
+    if (!sims || nsims < 0 || nsteps < 0 || nthreads < 1 || nthreads > 256) return ELBOWSIM_ERR_ARGUMENT;
+    for (int i = 0; i < nsims; i++) {
+        if (!sims[i]) return ELBOWSIM_ERR_ARGUMENT;
+        for (int j = 0; j < i; j++)
+            if (sims[j] == sims[i]) return ELBOWSIM_ERR_ARGUMENT;
+    }
+    if (nsims == 0) return 0;
+    SimsBatch b = {sims, nsims, nsteps, 0, 0, 0, PTHREAD_MUTEX_INITIALIZER};
+    int nt = nthreads < nsims ? nthreads : nsims;
+    pthread_t tid[256];
+    int started = 0;
+    /* the workers wait at the lock until every thread has started, so that a failed start
+     * leaves every simulation unstepped */
+    pthread_mutex_lock(&b.lock);
+    for (; started < nt; started++)
+        if (pthread_create(&tid[started], NULL, sims_worker, &b)) break;
+    if (started < nt) b.next = nsims; /* nothing left to take: the started workers return */
+    pthread_mutex_unlock(&b.lock);
+    for (int t = 0; t < started; t++) pthread_join(tid[t], NULL);
+    if (started < nt) return ELBOWSIM_ERR_INTERNAL;
+    if (b.init_failed && b.next < nsims) return ELBOWSIM_ERR_INTERNAL; /* no worker could step */
+    return b.faults ? ELBOWSIM_ERR_SIM_FAULT : 0;
 }

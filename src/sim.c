@@ -1,7 +1,8 @@
 /* The ODE elbow: building the mechanism, the staged step, and what is measured.
  *
  * Mechanism (paper section V). Humerus fixed (an ODE kinematic body at the configured
- * pose). Constraint rows, counted so that exactly two degrees of freedom remain and no row
+ * pose, disabled: the joints attach the forearm to ODE's static world at the humerus's world
+ * points, so dWorldStep steps the ulna and the radius only). Constraint rows, counted so that exactly two degrees of freedom remain and no row
  * is redundant (12 coordinates of ulna + radius, 10 independent rows):
  *
  *   ball_amotor (the paper's eqs. 3-6):
@@ -115,6 +116,7 @@ void sim_set_coordinates(SimState *s, double flexion, double pronation, double f
                          double pronation_rate) {
     const ElbowModel *m = s->model;
     const ElbowDef *d = &m->elbow;
+    sim_measure_derived(s); /* a lazy step's reactions belong to the pose before the move */
     ArmPose p;
     kinematics_pose(m, flexion, pronation, flexion_rate, pronation_rate, &p);
     const int roots[3] = {d->humerus, d->ulna, d->radius};
@@ -143,10 +145,15 @@ void sim_cache_poses(SimState *s) {
         v3_set(s->pose.w[i], w[0], w[1], w[2]);
     }
     kinematics_copy_welded(m, &s->pose);
-    sim_flexion_axis_world(s, s->pose.axis_flexion);
-    sim_pronation_axis_world(s, s->pose.axis_pronation);
-    sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, s->pose.trochlea);
-    sim_point_world(s, m->elbow.humerus, m->elbow.capitulum, s->pose.capitulum);
+    /* the axes and joint centres from the poses just cached (as sim_flexion_axis_world,
+     * sim_pronation_axis_world and sim_point_world compute them) */
+    const int h = root_of(s, m->elbow.humerus), u = root_of(s, m->elbow.ulna);
+    m3_mulv(s->pose.axis_flexion, s->pose.R[h], m->flexion_axis);
+    m3_mulv(s->pose.axis_pronation, s->pose.R[u], m->pronation_axis);
+    m3_mulv(s->pose.trochlea, s->pose.R[h], m->elbow.trochlea);
+    v3_add(s->pose.trochlea, s->pose.trochlea, s->pose.t[h]);
+    m3_mulv(s->pose.capitulum, s->pose.R[h], m->elbow.capitulum);
+    v3_add(s->pose.capitulum, s->pose.capitulum, s->pose.t[h]);
 }
 
 /* ------------------------------------------------------------------ paths --- */
@@ -177,7 +184,7 @@ int path_polyline(const SimState *s, int i, double (*out)[3], int max) {
 /* ------------------------------------------------------------- measurement --- */
 
 /* decomposes a relative rotation M (reference frame) in the orthonormal basis (a, b, c):
- * M = Rot(c, z) Rot(b, y) Rot(a, x); returns x, y, z */
+ * M = Rot(c, z) Rot(b, y) Rot(a, x); returns x, and y, z unless NULL (not computed then) */
 static void euler_cba(const double M[9], const double a[3], const double b[3], const double c[3],
                       double *x, double *y, double *z) {
     const double *E[3] = {a, b, c};
@@ -186,9 +193,9 @@ static void euler_cba(const double M[9], const double a[3], const double b[3], c
         m3_mulv(col, M, E[j]);
         for (int i = 0; i < 3; i++) K[3 * i + j] = v3_dot(E[i], col);
     }
-    *y = -asin(fmax(-1.0, fmin(1.0, K[6])));
+    if (y) *y = -asin(fmax(-1.0, fmin(1.0, K[6])));
     *x = atan2(K[7], K[8]);
-    *z = atan2(K[3], K[0]);
+    if (z) *z = atan2(K[3], K[0]);
 }
 
 /* angle in [-pi, pi) */
@@ -212,7 +219,10 @@ static double body_kinetic(dBodyID b) {
     return 0.5 * mass.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * v3_dot(wb, Iw);
 }
 
-void sim_measure(SimState *s) {
+/* the measurements every step needs: the pose cache (the next step's geometry), the
+ * coordinates (conditional path points, stop impacts), the rates (damping, the work integral)
+ * and the joint residuals (the check stage's fault test) */
+static void measure_core(SimState *s) {
     const ElbowModel *m = s->model;
     sim_cache_poses(s);
     const ElbowDef *d = &m->elbow;
@@ -233,9 +243,9 @@ void sim_measure(SimState *s) {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) RT[3 * i + j] = Ru[3 * j + i];
     m3_mul(M, RT, Rr);
-    double e2[3], px, py, pz;
+    double e2[3], px;
     v3_cross(e2, m->pronation_axis, m->radius_ref_dir);
-    euler_cba(M, m->pronation_axis, m->radius_ref_dir, e2, &px, &py, &pz);
+    euler_cba(M, m->pronation_axis, m->radius_ref_dir, e2, &px, NULL, NULL); /* pronation only */
     s->pronation = s->pose.pronation = m->pronation_mid + wrap_pi(d->mesh_pronation + px - m->pronation_mid);
     /* rates */
     const double *fw = s->pose.axis_flexion, *pw = s->pose.axis_pronation;
@@ -253,6 +263,13 @@ void sim_measure(SimState *s) {
     sim_cached_point(s, d->radius, d->druj, a, NULL);
     sim_cached_point(s, d->ulna, d->druj, c, NULL);
     s->residual_eq5 = v3_dist(a, c);
+}
+
+/* what only readers need: the forearm elevation and the energies (from the pose cache) */
+static void measure_readout(SimState *s) {
+    const ElbowModel *m = s->model;
+    const ElbowDef *d = &m->elbow;
+    double a[3];
     /* forearm elevation above the horizontal (plane normal to gravity; y if no gravity) */
     double up[3], fa[3];
     v3_scale(up, m->experiment.gravity, -1.0);
@@ -270,6 +287,18 @@ void sim_measure(SimState *s) {
     }
     s->kinetic_energy = ke;
     s->potential_energy = pe;
+}
+
+void sim_measure(SimState *s) {
+    measure_core(s);
+    measure_readout(s);
+}
+
+void sim_measure_derived(SimState *s) {
+    if (!s->derived_pending) return;
+    measure_readout(s);
+    reactions_compute(s, &s->reactions);
+    s->derived_pending = 0;
 }
 
 /* ----------------------------------------------------------------- build --- */
@@ -391,7 +420,12 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     fhi -= m->flexion_mid;
     plo -= m->pronation_mid;
     phi -= m->pronation_mid;
-    dBodyID H = s->body[d->humerus], U = s->body[d->ulna], R = s->body[d->radius];
+    /* The humerus is fixed: the joints hold the forearm to the static world (body 0) at the
+     * humerus's world points, and the humerus body (kinematic, never moving) is disabled, so
+     * dWorldStep steps two bodies instead of three and its Jacobian rows have one body each.
+     * The kinematic humerus had zero velocity and infinite mass, so its blocks of the constraint
+     * system were exact zeros: the motion is the same (bench/results.md, issue 16). */
+    dBodyID H = 0, U = s->body[d->ulna], R = s->body[d->radius];
     if (d->humeroulnar == HUMEROULNAR_BALL_AMOTOR) {
         s->joint_humeroulnar = dJointCreateBall(s->world, 0);
         dJointAttach(s->joint_humeroulnar, U, H);
@@ -432,6 +466,7 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         dJointSetHingeAxis(s->joint_radioulnar, pw[0], pw[1], pw[2]);
         set_stop_pair(s->joint_radioulnar, 1, 0, plo, phi);
     }
+    dBodyDisable(s->body[d->humerus]);
     /* the joints holding the forearm on the humerus report their forces */
     dJointID held[3];
     humerus_joints(s, held);
@@ -448,14 +483,18 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
         s->neuron = calloc((size_t)m->nneurons, sizeof *s->neuron);
         s->neuron_current = calloc((size_t)m->nneurons, sizeof *s->neuron_current);
         s->input_current = calloc((size_t)m->nneurons, sizeof *s->input_current); /* 0 nA */
+        s->neuron_decay = malloc((size_t)m->nneurons * sizeof *s->neuron_decay);
     }
     if ((m->nmuscles && (!s->muscle || !s->input_excitation)) ||
-        (m->nneurons && (!s->neuron || !s->neuron_current || !s->input_current))) {
+        (m->nneurons && (!s->neuron || !s->neuron_current || !s->input_current || !s->neuron_decay))) {
         elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory for %d muscles", m->nmuscles);
         sim_destroy(s);
         return NULL;
     }
-    for (int k = 0; k < m->nneurons; k++) s->neuron[k] = neuron_init_state();
+    for (int k = 0; k < m->nneurons; k++) {
+        s->neuron[k] = neuron_init_state();
+        s->neuron_decay[k] = neuron_decay(&m->neurons[k].params, x->timestep);
+    }
     if (x->initial_settled) {
         /* each neuron at the steady potential of the current injected at t = 0 */
         for (int k = 0; k < m->nneurons; k++) {
@@ -504,6 +543,7 @@ void sim_destroy(SimState *s) {
     free(s->neuron);
     free(s->neuron_current);
     free(s->input_current);
+    free(s->neuron_decay);
     free(s->input_excitation);
     if (s->world) {
         dWorldDestroy(s->world); /* destroys its bodies and joints */
@@ -726,8 +766,8 @@ static int check_fault(SimState *s) {
     if (check_muscles_neurons(s)) return ELBOW_EXIT_SIM_FAULT;
     for (int i = 0; i < m->nbodies; i++) {
         if (!s->body[i]) continue;
-        const dReal *p = dBodyGetPosition(s->body[i]), *v = dBodyGetLinearVel(s->body[i]),
-                    *w = dBodyGetAngularVel(s->body[i]);
+        /* the body's state as the measure stage just copied it from ODE (sim_cache_poses) */
+        const double *p = s->pose.com[i], *v = s->pose.v[i], *w = s->pose.w[i];
         int finite = 1;
         double vmax = 0, wmax = 0;
         for (int k = 0; k < 3; k++) {
@@ -817,6 +857,24 @@ void sim_stage_loads(SimState *s) {
     apply_loads_and_damping(s, &s->power_loads);
 }
 
+/* The pronation-stop AMotor (ball_amotor) adds a constraint row only while the pronation is at
+ * or beyond a stop; inside the range it adds none but ODE still computes its Euler angles every
+ * step. It is switched off while the measured pronation (of the pose dWorldStep starts from,
+ * the same pose ODE tests its stops on) is more than SIM_PRONATION_STOP_MARGIN_RAD inside both
+ * stops: then it would add no row, so the step is the same without it. A disabled joint keeps
+ * its last feedback, as ODE leaves it for a joint without rows. */
+static void pronation_limit_enable(SimState *s) {
+    dJointID j = s->joint_pronation_limit;
+    if (!j) return;
+    const ElbowDef *d = &s->model->elbow;
+    const double q = s->pronation, margin = SIM_PRONATION_STOP_MARGIN_RAD;
+    int inside = !s->pronation_stop_always_on && !s->model->experiment.lock_pronation && d->pronation_max - d->pronation_min < 2 * ELBOW_PI &&
+                 q > d->pronation_min + margin && q < d->pronation_max - margin;
+    int on = dJointIsEnabled(j);
+    if (inside && on) dJointDisable(j);
+    else if (!inside && !on) dJointEnable(j);
+}
+
 void sim_stage_integrate(SimState *s) {
     const double dt = s->model->experiment.timestep;
     s->step_start_time = s->time;
@@ -829,6 +887,7 @@ void sim_stage_integrate(SimState *s) {
             s->body_velocity_before[b][3 + c] = w[c];
         }
     }
+    pronation_limit_enable(s);
     dWorldStep(s->world, dt);
     s->step++;
     s->time = (double)s->step * dt;
@@ -838,16 +897,17 @@ void sim_stage_integrate(SimState *s) {
  * the step; the muscles see the result next step */
 void sim_stage_neurons(SimState *s) {
     const ElbowModel *m = s->model;
-    const double dt = m->experiment.timestep, t_start = s->step_start_time;
+    const double t_start = s->step_start_time;
     if (m->nneurons) {
         for (int k = 0; k < m->nneurons; k++)
             s->neuron_current[k] = s->input_current[k]; /* API input, 0 nA by default */
         for (int j = 0; j < m->nstimuli; j++)
             s->neuron_current[m->stimuli[j].neuron] += stimulus_current(&m->stimuli[j], t_start);
         /* the current is constant over the step and the neuron's update is its exact
-         * exponential solution, so one step of dt equals AnimatLab's sub-steps of 0.2 ms */
+         * exponential solution, so one step of dt equals AnimatLab's sub-steps of 0.2 ms; its
+         * decay factor exp(-dt/tau) is the same every step (sim_create computed it) */
         for (int k = 0; k < m->nneurons; k++)
-            neuron_step(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], dt);
+            neuron_step_decay(&m->neurons[k].params, &s->neuron[k], s->neuron_current[k], s->neuron_decay[k]);
         for (int i = 0; i < m->nmuscles; i++) {
             const MuscleDef *md = &m->muscles[i];
             if (md->neuron < 0) continue;
@@ -896,8 +956,10 @@ static double joints_power(const SimState *s, int before) {
 
 void sim_stage_measure(SimState *s) {
     const double dt = s->model->experiment.timestep;
-    sim_measure(s);
-    reactions_compute(s, &s->reactions); /* joint reactions from the step's joint feedback */
+    measure_core(s);
+    s->derived_pending = 1;
+    if (!s->lazy_readout) sim_measure_derived(s); /* energies, elevation; joint reactions from
+                                                     the step's joint feedback */
     /* work: trapezoid of force . velocity over the step (the muscles' end-of-step half is
      * added at the next step, when their path speed is computed anyway) */
     double muscle_half = 0.5 * dt * (s->power_muscles + s->power_muscles_prev_end);
