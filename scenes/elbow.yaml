@@ -83,7 +83,7 @@ model:
       path:
         - {body: humerus, point: [0.013, 0.300, 0.012]}
         - {body: humerus, point: [0.017, 0.115, 0.006]}
-        - {body: radius, point: [0.0098, -0.040, 0.0073]}
+        - {body: radius, point: [0.0098, -0.047, 0.0073]}
       wrap:                     # the tendon winds round the radial neck as the forearm pronates
         - {body: radius, center: [0.0, -0.040, 0.0092], axis: [0.0, 0.228, 0.016], radius: 0.007,
            after_point: 1, side: 1}
@@ -93,12 +93,13 @@ model:
         - {body: humerus, point: [0.012, 0.290, -0.012]}
         - {body: humerus, point: [0.018, 0.110, -0.004]}
         - {body: ulna, point: [0.010, -0.045, -0.012]}
-    brachialis:                 # anterior distal humerus -> ulnar tuberosity
+    brachialis:                 # anterior distal humerus -> ulnar tuberosity, over the front of the distal humerus
       neuron: brachialis_mn
       path:
-        - {body: humerus, point: [0.004, 0.117, 0.005]}
-        - {body: humerus, point: [0.013, 0.040, 0.000]}
-        - {body: ulna, point: [0.008, -0.026, -0.008]}
+        - {body: humerus, point: [0.006, 0.117, 0.005]}
+        - {body: ulna, point: [0.003, -0.030, -0.008]}
+      wrap:                     # the belly over the anterior distal humerus and joint capsule (issue 13)
+        - {body: humerus, center: [0.0, 0.0, 0.0], axis: [0, 0, 1], radius: 0.014, after_point: 0, side: -1}
     triceps:                    # posterior humerus -> olecranon, over the distal humerus
       neuron: triceps_mn
       path:
@@ -112,10 +113,10 @@ model:
     anconeus:                   # lateral epicondyle (posterior) -> lateral olecranon / proximal ulna
       neuron: anconeus_mn
       path:
-        - {body: humerus, point: [-0.016, 0.022, 0.022]}
-        - {body: ulna, point: [-0.020, -0.028, -0.002]}
+        - {body: humerus, point: [-0.006, 0.006, 0.028]}
+        - {body: ulna, point: [-0.016, -0.030, 0.000]}
       wrap:
-        - {body: humerus, center: [-0.003, -0.0015, 0.0], axis: [0, 0, 1], radius: 0.012,
+        - {body: humerus, center: [-0.003, -0.0015, 0.0], axis: [0, 0, 1], radius: 0.006,
            after_point: 0, side: 1}
     brachioradialis:            # lateral supracondylar ridge -> radial styloid base
       neuron: brachioradialis_mn

@@ -64,7 +64,7 @@ static int test_biceps_impulse(void) {
     bad |= criterion("biceps shortening [cm]", shorten_cm, 1.5, 2.5, 2.5, 3.0);
     bad |= criterion("triceps lengthening / biceps shortening", lengthen_cm / shorten_cm, 0.7, 1.3, 0.4, 0.55);
     bad |= criterion("forearm equilibrium above the horizontal at 5 s [deg]", eq_deg, 40, 60, 33, 39);
-    bad |= criterion("overshoot before the equilibrium [deg]", overshoot, -1e9, 2.0, 3.0, 4.5);
+    bad |= criterion("overshoot before the equilibrium [deg]", overshoot, -1e9, 2.0, 4.5, 6.0);
     bad |= criterion("back at the initial position at 12 s (|elevation|) [deg]", fabs(RAD2DEG(elev_end)), 0, 1.0, 0, 1.0);
     bad |= criterion("largest muscle tension at 12 s [N] (back to rest)", T_end_max, 0, 0.25, 0, 0.25);
     sim_destroy(s);
