@@ -14,24 +14,31 @@
  *   active force-length   fL = exp(-(lm~ - 1)^2 / gamma)                                    (3.1)
  *   passive force-length  fPE = (exp(kPE (lm~ - 1)/e0) - 1) / (exp(kPE) - 1), lm~ > 1; else 0 (3.2)
  *                         (fPE(1) = 0, fPE(1 + e0) = 1)
- *   force-velocity, shortening (v~ <= 0, s = -v~ = shortening speed / vmax):
- *                         f = (1 - s) / (1 + s/Af), 0 for s >= 1                            (3.3)
- *     This is Hill's hyperbola exactly: (s + Af)(f + Af) = Af (1 + Af), i.e. in dimensional
- *     form (v + b)(F + a) = b (F0 + a) with a = Af F0, b = Af vmax lopt. It is Thelen's eq. 6-7
- *     concentric branch solved for f (full activation).
- *   force-velocity, lengthening (v~ > 0):
- *                         f = (1 + k Flen v~) / (1 + k v~),  k = r (1 + 1/Af) / (Flen - 1)     (3.4)
- *     A hyperbola from f = 1 at v~ = 0 to the asymptote Flen. With r = 2 this is exactly Thelen's
- *     eccentric branch (eq. 7 has (2 + 2/Af)), whose slope at v = 0 is twice the shortening slope
- *     (1 + 1/Af): continuous but kinked. Default r = 1 (fv_ecc_slope_ratio) makes fV C1 at v = 0.
- *     Optional (fv_activation_scaling): Thelen's eq. 6 factor, vmax_eff = (0.25 + 0.75 a) vmax.
+ *   force-velocity: Thelen's eqs. 6-7, which OpenSim's Thelen2003Muscle::calcdlceN evaluates as
+ *   v~ = dlce/(vmax lopt) = (0.25 + 0.75 a)(f - 1)/b~ with b~ = 1 + f/Af (f <= 1) or
+ *   b~ = c (1 + 1/Af)(Flen - f)/(Flen - 1) (f > 1), c = 2. Here it is solved for f (forward, from
+ *   the fibre velocity), with x = v~ / (0.25 + 0.75 a), i.e. vmax_eff = (0.25 + 0.75 a) vmax
+ *   (fv_activation_scaling; off: x = v~):
+ *     shortening (-1 <= x <= 0): f = (1 + x) / (1 - x/Af)                                     (3.3)
+ *       Hill's hyperbola exactly: (s + Af)(f + Af) = Af (1 + Af) with s = -x, i.e. in
+ *       dimensional form (v + b)(F + a) = b (F0 + a), a = Af F0, b = Af vmax_eff lopt.
+ *     lengthening (0 < x <= x0): f = (1 + k Flen x) / (1 + k x), k = c (1 + 1/Af) / (Flen - 1) (3.4)
+ *       c = fv_ecc_slope_factor, 2 as Thelen/OpenSim (slope at v = 0 twice the shortening slope
+ *       1 + 1/Af: continuous, kinked); c = 1 makes fV C1.
+ *     linear extrapolation, as OpenSim (calcdlceN's linear branch), in both tails:
+ *       x < -1:  f = (x + 1) / (1 + 1/Af)  (negative: faster than vmax_eff)
+ *       x > x0:  f = f0 + (x - x0) c (1 + 1/Af)(Flen - f0)^2 / (Flen - 1)^2, f0 = thr Flen,
+ *                x0 = (f0 - 1)(Flen - 1) / (c (1 + 1/Af)(Flen - f0)), thr = fv_extrap_threshold
+ *                (a threshold at or below 1/Flen: linear from v = 0 with the eccentric slope)
  *   pennation, constant thickness (fixed-width parallelogram): h = lopt sin(alpha0),
  *                         sin(alpha) = h / lm; lm >= lmin = max(0.01 lopt, h / sin(acos 0.1))   (3.5)
  *   rigid tendon:         lm = sqrt((Lmtu - lts)^2 + h^2), cos(alpha) = (Lmtu - lts)/lm,
  *                         dlm/dt = (dLmtu/dt) cos(alpha)                                      (3.6)
  *                         an MTU too short for that (Lmtu - lts below the shortest fibre's
  *                         projection lmin cos(alpha)) has a slack tendon: F_T = 0
- *   force along the path  F_T = F0 (a fL fV + fPE) cos(alpha)                                 (3.7)
+ *   force along the path  F_T = max(0, F0 (a fL fV + fPE) cos(alpha))                       (3.7)
+ *                         (a tendon cannot push: the clamp only acts when fV < 0, i.e. when
+ *                         the fibre shortens faster than vmax_eff)
  *   tendon (compliant):   eps = (lT - lts)/lts; fT = Ftoe/(e^kToe - 1) (exp(kToe eps/eToe) - 1)
  *                         for 0 < eps <= eToe, fT = klin (eps - eToe) + Ftoe above, 0 if slack;  (3.8)
  *                         kToe = 3, Ftoe = 0.33, eToe = 99 e0T e^3/(166 e^3 - 67) (~0.609 e0T),
@@ -40,7 +47,7 @@
  *                         da/dt = (u - a)/tau, tau = tau_act (0.5 + 1.5 a) if u > a,
  *                                                  tau_deact / (0.5 + 1.5 a) otherwise          (3.9)
  *
- * Compliant tendon: state = fibre length lm (m). hill_flv_compliant_step() integrates it with
+ * Compliant tendon (tendon: compliant): state = fibre length lm (m). hill_flv_compliant_step() integrates it with
  * backward (implicit) Euler: it finds lm_{n+1} such that
  *     F0 (a fL(lm) fV((lm - lm_n)/dt) + fPE(lm)) cos(alpha(lm)) = F0 fT(Lmtu_{n+1} - lm cos(alpha))
  * by bracketed bisection on [lmin, max(l_slack, lm_n)]. This evaluates the force-velocity curve
@@ -55,15 +62,14 @@
  * midpoint of the step (predictor: half step with tau(a_n)); second order, bounded between a_n
  * and u for any dt, so stable at 1 ms with tau_act (0.5 + 1.5 a) >= 7.5 ms and beyond.
  *
- * Constants. Default values follow the brief for this module / Thelen 2003 (young adults):
- * gamma 0.45, kPE 4, e0 0.6, Af 0.25, Flen 1.4, vmax 10 lopt/s, e0T 0.033; activation from the
- * OpenSim Thelen2003Muscle class defaults checked in its constructProperties(): tau_act 0.015 s,
- * tau_deact 0.050 s, minimum activation 0.01. Note the OpenSim class defaults differ in two curve
- * constants (KshapePassive 5.0, Flen 1.8), and arm26.osim (the rows of elbow-muscles.csv) sets
- * per muscle: activation_time_constant 0.01, deactivation_time_constant 0.04, KshapeActive 0.5,
- * KshapePassive 4, Af 0.3, Flen 1.8, FmaxTendonStrain 0.033, FmaxMuscleStrain 0.6; a caller that
- * wants arm26 exactly must copy those as well as F0, lopt, lts, alpha0 and vmax from the CSV.
- * Defaults for F0/lopt/lts/vmax (1000 N, 0.1 m, 0.2 m, 10) are OpenSim's Muscle defaults.
+ * Constants. Defaults are those of OpenSim 4's Thelen2003Muscle::constructProperties()
+ * (opensim-core OpenSim/Actuators/Thelen2003Muscle.cpp): KshapeActive gamma 0.45,
+ * KshapePassive kPE 5, FmaxMuscleStrain e0 0.6, Af 0.25, Flen 1.4, fv_linear_extrap_threshold
+ * 0.95, FmaxTendonStrain e0T 0.04, activation_time_constant 0.015 s, deactivation_time_constant
+ * 0.050 s, minimum_activation 0.01, maximum pennation acos(0.1); the eccentric factor (2 + 2/Af)
+ * and the (0.25 + 0.75 a) velocity scaling are in its calcdlceN. Every one is settable per muscle
+ * (the schema below). vmax 10 lopt/s and F0/lopt/lts (1000 N, 0.1 m, 0.2 m) are OpenSim's Muscle
+ * defaults.
  */
 #include "law_hill_flv.h"
 
@@ -78,7 +84,7 @@
 #define THELEN_KTOE 3.0
 #define THELEN_FTOE 0.33
 
-/* Thelen 2003 curve constants, OpenSim activation defaults, OpenSim Muscle geometry defaults */
+/* OpenSim 4 Thelen2003Muscle defaults (curves, activation), OpenSim Muscle geometry defaults */
 HillFlvParams hill_flv_default_params(void) {
     HillFlvParams p;
     p.max_isometric_force = 1000.0;
@@ -87,13 +93,15 @@ HillFlvParams hill_flv_default_params(void) {
     p.pennation_angle = 0.0;
     p.max_contraction_velocity = 10.0;
     p.fl_gamma = 0.45;
-    p.fpe_kpe = 4.0;
+    p.fpe_kpe = 5.0;
     p.fpe_e0 = 0.6;
     p.fv_af = 0.25;
     p.fv_flen = 1.4;
-    p.fv_ecc_slope_ratio = 1.0;
-    p.fv_activation_scaling = 0;
-    p.tendon_strain_at_f0 = 0.033;
+    p.fv_ecc_slope_factor = 2.0;
+    p.fv_activation_scaling = 1;
+    p.fv_extrap_threshold = 0.95;
+    p.tendon_strain_at_f0 = 0.04;
+    p.tendon_compliant = 0;
     p.tau_act = 0.015;
     p.tau_deact = 0.050;
     p.min_activation = 0.01;
@@ -116,22 +124,30 @@ double hill_flv_passive_fl(const HillFlvParams *p, double lm_norm) {
     return expm1(k * strain) / expm1(k);
 }
 
-/* eqs. (3.3)-(3.4) */
+/* eqs. (3.3)-(3.4) with OpenSim's linear tails */
 double hill_flv_fv(const HillFlvParams *p, double v_norm) {
     double af = p->fv_af;
-    if (v_norm <= 0.0) {
-        /* shortening: Hill's hyperbola, zero at and beyond vmax */
-        double s = -v_norm;
-        if (s >= 1.0) return 0.0;
-        if (!(af > 0.0)) return s == 0.0 ? 1.0 : 0.0;
-        return (1.0 - s) / (1.0 + s / af);
+    double x = v_norm;
+    if (!(af > 0.0)) return x == 0.0 ? 1.0 : (x < 0.0 ? 0.0 : 1.0);
+    if (x <= 0.0) {
+        /* shortening: Hill's hyperbola down to f = 0 at x = -1, then linear with the slope there */
+        if (x < -1.0) return (x + 1.0) / (1.0 + 1.0 / af);
+        return (1.0 + x) / (1.0 - x / af);
     }
-    /* lengthening: hyperbola from 1 to the asymptote Flen */
+    /* lengthening: hyperbola from 1 towards the asymptote Flen, linear beyond thr x Flen */
     double flen = p->fv_flen;
-    double r = p->fv_ecc_slope_ratio > 0.0 ? p->fv_ecc_slope_ratio : 0.0;
-    if (!(flen > 1.0) || !(af > 0.0)) return 1.0;
-    double k = r * (1.0 + 1.0 / af) / (flen - 1.0);
-    return (1.0 + k * flen * v_norm) / (1.0 + k * v_norm);
+    double c = p->fv_ecc_slope_factor > 0.0 ? p->fv_ecc_slope_factor : 0.0;
+    if (!(flen > 1.0) || !(c > 0.0)) return 1.0;
+    double cc = c * (1.0 + 1.0 / af);
+    double k = cc / (flen - 1.0);
+    double f0 = p->fv_extrap_threshold * flen;
+    if (!(f0 > 1.0)) f0 = 1.0;
+    if (f0 > flen) f0 = flen; /* threshold above 1: no linear tail before the asymptote */
+    if (f0 < flen) {
+        double x0 = (f0 - 1.0) * (flen - 1.0) / (cc * (flen - f0));
+        if (x > x0) return f0 + (x - x0) * cc * (flen - f0) * (flen - f0) / ((flen - 1.0) * (flen - 1.0));
+    }
+    return (1.0 + k * flen * x) / (1.0 + k * x);
 }
 
 /* eq. (3.8) */
@@ -226,6 +242,7 @@ HillFlvResult hill_flv_rigid(const HillFlvParams *p, double mtu_length, double m
     /* forces */
     hill_flv_fill_forces(p, &r);
     r.tendon_force = r.fiber_force * r.cos_alpha;
+    if (r.tendon_force < 0.0) r.tendon_force = 0.0; /* a tendon cannot push (fV < 0 only) */
     return r;
 }
 
@@ -340,6 +357,9 @@ double hill_flv_activation_step(const HillFlvParams *p, double activation, doubl
     {.name = key, .type = SCHEMA_NUMBER, .offset = offsetof(HillFlvParams, field), .unit = unit_,    \
      .scale = scale_, .def = {def_}, .lo = lo_, .hi = hi_, .flags = flags_, .help = help_}
 
+/* scene names of HillFlvParams.tendon_compliant (index = value) */
+const char *const hill_flv_tendon_names[HILL_FLV_TENDON_COUNT] = {"rigid", "compliant"};
+
 static const SchemaKey hill_flv_keys[] = {
     HF_NUM("max_isometric_force", max_isometric_force, "N", 0, 1000, 0, 1e5, SCHEMA_LO_OPEN, "maximum isometric force F0"),
     HF_NUM("optimal_fiber_length", optimal_fiber_length, "m", 0, 0.1, 0, 2, SCHEMA_LO_OPEN, "optimal fibre length lopt"),
@@ -347,21 +367,46 @@ static const SchemaKey hill_flv_keys[] = {
     HF_NUM("pennation_deg", pennation_angle, "deg", 0.017453292519943295, 0, 0, 60, 0, "pennation angle at lopt"),
     HF_NUM("max_contraction_velocity", max_contraction_velocity, "optimal lengths/s", 0, 10, 0, 100, SCHEMA_LO_OPEN,
            "maximum shortening velocity vmax"),
+    HF_NUM("fl_shape_gamma", fl_gamma, "", 0, 0.45, 0, 10, SCHEMA_LO_OPEN,
+           "active force-length Gaussian shape gamma (OpenSim KshapeActive)"),
+    HF_NUM("fpe_shape_kpe", fpe_kpe, "", 0, 5.0, 0, 100, SCHEMA_LO_OPEN,
+           "passive force-length exponential shape kPE (OpenSim KshapePassive)"),
+    HF_NUM("fpe_strain_at_f0", fpe_e0, "", 0, 0.6, 0, 10, SCHEMA_LO_OPEN,
+           "passive fibre strain at F0 (OpenSim FmaxMuscleStrain)"),
+    HF_NUM("fv_af", fv_af, "", 0, 0.25, 0, 10, SCHEMA_LO_OPEN, "force-velocity shape Af = a/F0 (OpenSim Af)"),
+    HF_NUM("fv_flen", fv_flen, "", 0, 1.4, 1, 10, SCHEMA_LO_OPEN,
+           "lengthening force asymptote Flen, in F0 (OpenSim Flen)"),
+    HF_NUM("fv_ecc_slope_factor", fv_ecc_slope_factor, "", 0, 2.0, 0, 100, SCHEMA_LO_OPEN,
+           "c of the eccentric slope c (1 + 1/Af): 2 = Thelen 2003 eq. 7 and OpenSim, 1 = C1 at v = 0"),
+    {.name = "fv_activation_scaling", .type = SCHEMA_BOOL, .offset = offsetof(HillFlvParams, fv_activation_scaling),
+     .unit = "", .def = {1}, .help = "scale vmax by (0.25 + 0.75 a) (Thelen 2003 eq. 6, OpenSim)"},
+    HF_NUM("fv_extrap_threshold", fv_extrap_threshold, "", 0, 0.95, 0, 1, SCHEMA_LO_OPEN,
+           "fV is linear in v above threshold x Flen (OpenSim fv_linear_extrap_threshold)"),
+    {.name = "tendon", .type = SCHEMA_ENUM, .offset = offsetof(HillFlvParams, tendon_compliant), .unit = "",
+     .def = {0}, .values = hill_flv_tendon_names, .nvalues = HILL_FLV_TENDON_COUNT,
+     .help = "rigid, or compliant: Thelen's tendon curve, fibre length a state (backward Euler)"},
+    HF_NUM("tendon_strain_at_f0", tendon_strain_at_f0, "", 0, 0.04, 0, 1, SCHEMA_LO_OPEN,
+           "compliant tendon: tendon strain at F0 (OpenSim FmaxTendonStrain)"),
     HF_NUM("activation_time_constant", tau_act, "s", 0, 0.015, 0, 10, SCHEMA_LO_OPEN, "activation time constant"),
     HF_NUM("deactivation_time_constant", tau_deact, "s", 0, 0.050, 0, 10, SCHEMA_LO_OPEN, "deactivation time constant"),
     HF_NUM("min_activation", min_activation, "", 0, 0.01, 0, 1, SCHEMA_HI_OPEN, "lower bound of activation"),
 };
 const SchemaSection hill_flv_params_schema = {
     "model.muscles.*name*.hill_flv", hill_flv_keys, (int)(sizeof hill_flv_keys / sizeof hill_flv_keys[0]),
-    "Thelen 2003 Hill-type muscle with a rigid tendon (law hill-flv)"};
+    "Thelen 2003 Hill-type muscle as OpenSim's Thelen2003Muscle, rigid or compliant tendon (law hill-flv)"};
 
 static void hf_defaults(void *params) { *(HillFlvParams *)params = hill_flv_default_params(); }
 
 static double hf_init(const void *params, double initial_length_m, double excitation, void *state) {
-    (void)initial_length_m;
     const HillFlvParams *p = params;
     HillFlvLawState *s = state;
     s->activation = fmax(p->min_activation, excitation);
+    /* compliant tendon: start in static equilibrium (fibre at rest) */
+    if (p->tendon_compliant) {
+        s->fiber_length = hill_flv_compliant_equilibrium(p, initial_length_m, s->activation);
+    } else {
+        s->fiber_length = hill_flv_rigid(p, initial_length_m, 0.0, s->activation).fiber_length;
+    }
     return s->activation;
 }
 
@@ -370,7 +415,14 @@ static double hf_step(const void *params, void *state, double length_m, double s
     const HillFlvParams *p = params;
     HillFlvLawState *s = state;
     s->activation = hill_flv_activation_step(p, s->activation, excitation, dt_s);
-    HillFlvResult r = hill_flv_rigid(p, length_m, speed_mps, s->activation);
+    HillFlvResult r;
+    if (p->tendon_compliant) {
+        /* backward Euler on the fibre length at the step's path length */
+        r = hill_flv_compliant_step(p, s->fiber_length, length_m, s->activation, dt_s);
+    } else {
+        r = hill_flv_rigid(p, length_m, speed_mps, s->activation);
+    }
+    s->fiber_length = r.fiber_length;
     out->active_force = r.active_force;
     out->activation = s->activation;
     out->fiber_length = r.fiber_length;

@@ -18,10 +18,15 @@ typedef struct {
     double fpe_e0;                   /* passive fibre strain at F0 (FmaxMuscleStrain), - */
     double fv_af;                    /* Hill force-velocity shape Af = a/F0 = b/vmax (Af), - */
     double fv_flen;                  /* asymptotic normalised lengthening force Flen, - */
-    double fv_ecc_slope_ratio;       /* lengthening/shortening slope of fV at v = 0: 1 = C1 (default),
-                                        2 = Thelen 2003 eq. 7, - */
-    int fv_activation_scaling;       /* nonzero: vmax scaled by (0.25 + 0.75 a) as Thelen 2003 eq. 6 */
+    double fv_ecc_slope_factor;      /* c of the eccentric branch's c (1 + 1/Af): 2 = Thelen 2003 eq. 7
+                                        and OpenSim (default), 1 makes fV C1 at v = 0, - */
+    int fv_activation_scaling;       /* nonzero (default): vmax scaled by (0.25 + 0.75 a) as Thelen 2003
+                                        eq. 6 and OpenSim */
+    double fv_extrap_threshold;      /* fV is linear in v beyond f = threshold x Flen when lengthening
+                                        (OpenSim fv_linear_extrap_threshold, 0.95), - */
     double tendon_strain_at_f0;      /* tendon strain at F0 (FmaxTendonStrain), compliant tendon only, - */
+    int tendon_compliant;            /* 0 = rigid tendon (default), 1 = Thelen's compliant tendon with
+                                        the fibre length as a state */
     double tau_act;                  /* activation time constant, s */
     double tau_deact;                /* deactivation time constant, s */
     double min_activation;           /* lower bound of activation (and of the excitation used), - */
@@ -49,6 +54,10 @@ typedef struct {
                                    tendon is slack and every force is 0 */
 } HillFlvResult;
 
+/* scene values of the `tendon` key (index = HillFlvParams.tendon_compliant): rigid, compliant */
+#define HILL_FLV_TENDON_COUNT 2
+extern const char *const hill_flv_tendon_names[HILL_FLV_TENDON_COUNT];
+
 /* Thelen 2003 curve constants, OpenSim Muscle defaults for F0/lopt/lts/vmax (1000 N, 0.1 m,
  * 0.2 m, 10 lopt/s), alpha0 = 0, OpenSim Thelen2003Muscle activation constants. The caller fills
  * the per-muscle fields (and arm26 overrides, see muscle.c) from elbow-muscles.csv. */
@@ -58,8 +67,9 @@ HillFlvParams hill_flv_default_params(void);
 double hill_flv_active_fl(const HillFlvParams *p, double lm_norm);
 /* fPE(lm~) = (exp(kPE (lm~ - 1)/e0) - 1) / (exp(kPE) - 1) for lm~ > 1, else 0 */
 double hill_flv_passive_fl(const HillFlvParams *p, double lm_norm);
-/* fV(v~), v~ = fibre lengthening velocity / vmax (negative = shortening); Hill hyperbola when
- * shortening, hyperbola rising to Flen when lengthening, 0 beyond v~ = -1 */
+/* fV(v~), v~ = fibre lengthening velocity / vmax_eff (negative = shortening); OpenSim's Thelen
+ * curve: Hill hyperbola when shortening, hyperbola towards Flen when lengthening, linear
+ * extrapolation below f = 0 (v~ < -1, negative) and above f = threshold x Flen */
 double hill_flv_fv(const HillFlvParams *p, double v_norm);
 /* Thelen tendon force-strain: exponential toe to 0.33 F0, then linear; 1 at tendon_strain_at_f0 */
 double hill_flv_tendon_fl(const HillFlvParams *p, double tendon_strain);
@@ -92,10 +102,11 @@ double hill_flv_activation_rate(const HillFlvParams *p, double activation, doubl
 double hill_flv_activation_step(const HillFlvParams *p, double activation, double excitation,
                                 double dt_s);
 
-/* simulator state of a hill-flv muscle (MuscleState.law.hill_flv): rigid tendon, so only the
- * activation is integrated */
+/* simulator state of a hill-flv muscle (MuscleState.law.hill_flv): the activation, and with a
+ * compliant tendon the fibre length (backward Euler, hill_flv_compliant_step) */
 typedef struct {
-    double activation; /* 0..1, in [min_activation, 1] */
+    double activation;   /* 0..1, in [min_activation, 1] */
+    double fiber_length; /* [m] compliant tendon: the fibre length state; rigid: last fibre length */
 } HillFlvLawState;
 
 /* the registry class (muscle_law.h): law "hill-flv", block "hill_flv", driven by excitation */

@@ -52,8 +52,9 @@ static int check_schema(const SchemaSection *sec, size_t size, const char *law, 
             }
             continue;
         }
-        if (key->type != SCHEMA_NUMBER && key->type != SCHEMA_BOOL && key->type != SCHEMA_INT) {
-            snprintf(msg, n, "muscle law '%s': key '%s': only number, int, bool and section keys are read", law,
+        if (key->type != SCHEMA_NUMBER && key->type != SCHEMA_BOOL && key->type != SCHEMA_INT &&
+            key->type != SCHEMA_ENUM) {
+            snprintf(msg, n, "muscle law '%s': key '%s': only number, int, bool, enum and section keys are read", law,
                      key->name);
             return 1;
         }

@@ -361,8 +361,13 @@ static int test_neuron_dt_independence(void) {
 /* curve values at their knots */
 static int test_hf_curve_knots(void) {
     HillFlvParams p = hill_flv_default_params();
-    ENSURE(p.fl_gamma == 0.45 && p.fpe_kpe == 4.0 && p.fpe_e0 == 0.6);
+    /* OpenSim 4 Thelen2003Muscle::constructProperties(): KshapeActive 0.45, KshapePassive 5,
+     * FmaxMuscleStrain 0.6, Af 0.25, Flen 1.4, fv_linear_extrap_threshold 0.95, FmaxTendonStrain
+     * 0.04; calcdlceN: (2 + 2/Af) and (0.25 + 0.75 a) */
+    ENSURE(p.fl_gamma == 0.45 && p.fpe_kpe == 5.0 && p.fpe_e0 == 0.6);
     ENSURE(p.fv_af == 0.25 && p.fv_flen == 1.4 && p.max_contraction_velocity == 10.0);
+    ENSURE(p.fv_ecc_slope_factor == 2.0 && p.fv_activation_scaling == 1 && p.fv_extrap_threshold == 0.95);
+    ENSURE(p.tendon_strain_at_f0 == 0.04 && p.tendon_compliant == 0);
     ENSURE(p.tau_act == 0.015 && p.tau_deact == 0.050 && p.min_activation == 0.01);
     double g = sqrt(p.fl_gamma);
     ENSURE_NEAR(hill_flv_active_fl(&p, 1.0), 1.0, 1e-15);
@@ -371,13 +376,17 @@ static int test_hf_curve_knots(void) {
     ENSURE(hill_flv_passive_fl(&p, 1.0) == 0.0);
     ENSURE(hill_flv_passive_fl(&p, 0.7) == 0.0);
     ENSURE_REL(hill_flv_passive_fl(&p, 1.0 + p.fpe_e0), 1.0, 1e-12);
-    /* passive by hand at lm~ = 1.3: (e^{4*0.5} - 1)/(e^4 - 1) */
-    ENSURE_REL(hill_flv_passive_fl(&p, 1.3), (exp(2.0) - 1.0) / (exp(4.0) - 1.0), 1e-12);
+    /* passive by hand at lm~ = 1.3 with OpenSim's kPE = 5: (e^{5*0.5} - 1)/(e^5 - 1) */
+    ENSURE_REL(hill_flv_passive_fl(&p, 1.3), (exp(2.5) - 1.0) / (exp(5.0) - 1.0), 1e-12);
     ENSURE_NEAR(hill_flv_fv(&p, 0.0), 1.0, 1e-15);
     ENSURE_NEAR(hill_flv_fv(&p, -1.0), 0.0, 1e-15);
-    ENSURE(hill_flv_fv(&p, -1.7) == 0.0);
-    ENSURE_NEAR(hill_flv_fv(&p, 1e7), p.fv_flen, 1e-6);
-    ENSURE(hill_flv_fv(&p, 1.0) < p.fv_flen && hill_flv_fv(&p, 1.0) > 1.0);
+    /* OpenSim's linear tail beyond vmax: slope 1 + 1/Af = 5 at f = 0 */
+    ENSURE_REL(hill_flv_fv(&p, -1.7), -0.7 / 5.0, 1e-12);
+    /* without the eccentric tail (threshold 1) the hyperbola tends to Flen */
+    HillFlvParams q = p;
+    q.fv_extrap_threshold = 1.0;
+    ENSURE(hill_flv_fv(&q, 1.0) < q.fv_flen && hill_flv_fv(&q, 1.0) > 1.0);
+    ENSURE_NEAR(hill_flv_fv(&q, 1e7), q.fv_flen, 1e-6);
     /* monotone increasing over the whole range */
     double prev = hill_flv_fv(&p, -1.0);
     for (int i = 1; i <= 400; i++) {
@@ -388,9 +397,11 @@ static int test_hf_curve_knots(void) {
     return 0;
 }
 
-/* fV and its slope are continuous at v = 0 (default); Thelen's own branch has twice the slope */
+/* fV is continuous at v = 0; with c = 1 so is its slope; Thelen's own branch (c = 2, the default
+ * as OpenSim) has twice the shortening slope */
 static int test_hf_fv_continuity(void) {
     HillFlvParams p = hill_flv_default_params();
+    p.fv_ecc_slope_factor = 1.0;
     const double h = 1e-6;
     ENSURE_NEAR(hill_flv_fv(&p, -1e-12), hill_flv_fv(&p, 1e-12), 1e-10);
     double left = (hill_flv_fv(&p, 0.0) - hill_flv_fv(&p, -h)) / h;
@@ -400,14 +411,15 @@ static int test_hf_fv_continuity(void) {
     ENSURE_REL(right, hill_slope, 1e-4);
     ENSURE_REL(right, left, 1e-4);
     /* Thelen 2003 eq. 7 exactly: (2 + 2/Af) -> slope ratio 2, still continuous */
-    p.fv_ecc_slope_ratio = 2.0;
+    p.fv_ecc_slope_factor = 2.0;
     ENSURE_NEAR(hill_flv_fv(&p, 1e-12), 1.0, 1e-10);
     double right2 = (hill_flv_fv(&p, h) - hill_flv_fv(&p, 0.0)) / h;
     ENSURE_REL(right2, 2.0 * hill_slope, 1e-4);
-    /* Thelen eq. 6-7 eccentric, solved for v~: v~ = (f - 1)(Flen - 1)/((2 + 2/Af)(Flen - f)) */
-    double f = hill_flv_fv(&p, 0.3);
+    /* Thelen eq. 6-7 eccentric, solved for v~: v~ = (f - 1)(Flen - 1)/((2 + 2/Af)(Flen - f)),
+     * below the linear tail (f < 0.95 Flen, v~ < 0.189) */
+    double f = hill_flv_fv(&p, 0.15);
     double v = (f - 1.0) * (p.fv_flen - 1.0) / ((2.0 + 2.0 / p.fv_af) * (p.fv_flen - f));
-    ENSURE_REL(v, 0.3, 1e-12);
+    ENSURE_REL(v, 0.15, 1e-12);
     return 0;
 }
 
@@ -444,10 +456,11 @@ static int test_hf_rigid_pennation(void) {
     ENSURE_REL(r.fiber_length, 0.10, 1e-12);
     ENSURE_REL(r.cos_alpha, 0.8, 1e-12);
     ENSURE_REL(r.fiber_velocity, 0.4, 1e-12);
-    ENSURE_REL(r.fiber_velocity_norm, 0.4 / (10.0 * 0.10), 1e-12);
+    /* vmax scaled by (0.25 + 0.75 a) = 0.775 at a = 0.7 */
+    ENSURE_REL(r.fiber_velocity_norm, 0.4 / (0.775 * 10.0 * 0.10), 1e-12);
     ENSURE_REL(r.tendon_length, 0.20, 1e-12);
     ENSURE(!r.fiber_at_min);
-    double fv = hill_flv_fv(&p, 0.4);
+    double fv = hill_flv_fv(&p, 0.4 / 0.775);
     ENSURE_REL(r.fl, 1.0, 1e-12);
     ENSURE(r.fpe == 0.0);
     ENSURE_REL(r.fv, fv, 1e-12);
@@ -458,7 +471,7 @@ static int test_hf_rigid_pennation(void) {
     ENSURE_REL(r.fiber_length, 0.13, 1e-12);
     ENSURE_REL(r.cos_alpha, 12.0 / 13.0, 1e-12);
     ENSURE_REL(r.fiber_velocity, -0.24, 1e-12);
-    double fl = exp(-(0.3 * 0.3) / 0.45), fpe = (exp(4.0 * 0.3 / 0.6) - 1.0) / (exp(4.0) - 1.0);
+    double fl = exp(-(0.3 * 0.3) / 0.45), fpe = (exp(5.0 * 0.3 / 0.6) - 1.0) / (exp(5.0) - 1.0);
     double fv2 = (1.0 - 0.24) / (1.0 + 0.24 / 0.25);
     ENSURE_REL(r.tendon_force, 500.0 * (fl * fv2 + fpe) * 12.0 / 13.0, 1e-12);
     ENSURE_REL(r.passive_force, 500.0 * fpe, 1e-12);
@@ -693,10 +706,182 @@ static int test_hf_compliant_matches_rigid_ramp(void) {
     return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * 3b. Thelen 2003 as OpenSim computes it (issue 13): the expected values come from the published
+ * formulas written out here, not from law_hill_flv.c.
+ * ------------------------------------------------------------------------------------------- */
+
+/* OpenSim 4 Thelen2003Muscle::calcdlceN (Thelen 2003 eqs. 6-7 with OpenSim's linear
+ * extrapolation), written out: the normalised fibre velocity dlce/(vmax lopt) at which a fibre
+ * of activation a and active force-length fal develops a fal f. Constants: Af 0.25, Flen 1.4,
+ * fv_linear_extrap_threshold 0.95. */
+static double ref_opensim_dlceN(double a, double fal, double f) {
+    const double af = 0.25, flen = 1.4, thr = 0.95;
+    double afl = a * fal, Fm = afl * f, asyE = afl * flen, b, db;
+    if (Fm > 0.0 && Fm < asyE * thr) {
+        b = Fm <= afl ? afl + Fm / af : ((2.0 + 2.0 / af) * (afl * flen - Fm)) / (flen - 1.0);
+        return (0.25 + 0.75 * a) * (Fm - afl) / b;
+    }
+    double Fm0 = Fm <= 0.0 ? 0.0 : thr * asyE;
+    if (Fm <= 0.0) {
+        b = afl + Fm0 / af;
+        db = 1.0 / af;
+    } else {
+        b = ((2.0 + 2.0 / af) * (afl * flen - Fm0)) / (flen - 1.0);
+        db = ((2.0 + 2.0 / af) * (-1.0)) / (flen - 1.0);
+    }
+    double dlce0 = (0.25 + 0.75 * a) * (Fm0 - afl) / b;
+    double dlcedFm = (0.25 + 0.75 * a) / b - ((0.25 + 0.75 * a) * (Fm0 - afl) / (b * b)) * db;
+    return dlce0 + dlcedFm * (Fm - Fm0);
+}
+
+/* the issue's check: a = 0.25, fibre shortening at 1 lopt/s, vmax 10 lopt/s -> fV 0.403 as
+ * OpenSim (0.643 without the (0.25 + 0.75 a) scaling); and over activations and speeds our
+ * forward fV is OpenSim's inverse: calcdlceN(a, fal, a fal fV(v)) = v */
+static int test_hf_opensim_force_velocity(void) {
+    HillFlvParams p = hill_flv_default_params();
+    p.max_isometric_force = 1000.0;
+    p.optimal_fiber_length = 0.1;
+    p.tendon_slack_length = 0.2;
+    const double lopt = p.optimal_fiber_length, vmax = p.max_contraction_velocity;
+    /* rigid tendon, no pennation, fibre at lopt: the fibre velocity is the MTU's */
+    HillFlvResult r = hill_flv_rigid(&p, 0.3, -1.0 * lopt, 0.25);
+    ENSURE_NEAR(r.fv, 0.403, 5e-4);
+    ENSURE_NEAR(ref_opensim_dlceN(0.25, 1.0, r.fv), -1.0 / vmax, 1e-12);
+    ENSURE_NEAR(r.tendon_force, 1000.0 * 0.25 * r.fv, 1e-9);
+    /* without the scaling the same point gives Hill's 0.643 (the old default) */
+    HillFlvParams q = p;
+    q.fv_activation_scaling = 0;
+    ENSURE_NEAR(hill_flv_rigid(&q, 0.3, -1.0 * lopt, 0.25).fv, 0.643, 5e-4);
+    const double acts[] = {0.01, 0.1, 0.25, 0.6, 1.0};
+    for (int ia = 0; ia < 5; ia++) {
+        for (int i = -150; i <= 150; i++) {
+            double vN = 0.01 * i; /* dlce/(vmax lopt), shortening < 0, both linear tails included */
+            HillFlvResult s = hill_flv_rigid(&p, 0.3, vN * vmax * lopt, acts[ia]);
+            ENSURE_NEAR(ref_opensim_dlceN(acts[ia], 1.0, s.fv), vN, 1e-9);
+        }
+    }
+    /* also off the optimal length (fal < 1): the inverse does not depend on fal */
+    HillFlvResult s = hill_flv_rigid(&p, 0.2 + 1.2 * lopt, 0.3 * vmax * lopt, 0.5);
+    ENSURE(s.fl < 0.95);
+    ENSURE_NEAR(ref_opensim_dlceN(0.5, s.fl, s.fv), 0.3, 1e-9);
+    /* eccentric slope at v = 0+ is (2 + 2/Af) / ... : OpenSim's b at f = 1 gives
+     * df/dvN = (2 + 2/Af) / ((0.25 + 0.75 a)(Flen - 1)) x (Flen - 1) = 10 / (0.25 + 0.75 a) */
+    const double h = 1e-7;
+    double slope = (hill_flv_rigid(&p, 0.3, h * vmax * lopt, 1.0).fv - 1.0) / h;
+    ENSURE_REL(slope, (2.0 + 2.0 / 0.25), 1e-5);
+    return 0;
+}
+
+/* Thelen / OpenSim calcfse written out: toe exp(3 x/etoe) up to 0.33, then linear */
+static double ref_thelen_fse(double strain, double e0) {
+    double e3 = exp(3.0), etoe = 99.0 * e0 * e3 / (166.0 * e3 - 67.0);
+    double klin = 0.67 / (e0 - etoe);
+    if (strain > etoe) return klin * (strain - etoe) + 0.33;
+    if (strain > 0.0) return 0.33 / (e3 - 1.0) * (exp(3.0 * strain / etoe) - 1.0);
+    return 0.0;
+}
+/* Thelen fibre force along the tendon F0 (a fL fV + fPE) cos(alpha), fibre at rest (fV = 1),
+ * OpenSim default shapes (gamma 0.45, kPE 5, e0 0.6), constant-thickness pennation */
+static double ref_thelen_fiber_force_along(const HillFlvParams *p, double lm, double a) {
+    double ln = lm / p->optimal_fiber_length;
+    double fl = exp(-(ln - 1.0) * (ln - 1.0) / 0.45);
+    double fpe = ln > 1.0 ? (exp(5.0 * (ln - 1.0) / 0.6) - 1.0) / (exp(5.0) - 1.0) : 0.0;
+    double h = p->optimal_fiber_length * sin(p->pennation_angle);
+    return p->max_isometric_force * (a * fl + fpe) * sqrt(1.0 - (h / lm) * (h / lm));
+}
+
+/* compliant tendon through the law's class (what the simulator calls) at 1 ms: isometric, the
+ * state settles where tendon force = F0 fse(strain) = fibre force x cos(pennation) (formulas
+ * above); with a small tendon strain it agrees with the rigid tendon, with a long compliant
+ * tendon it does not (so the comparison can fail) */
+static int test_hf_compliant_law_isometric(void) {
+    const MuscleLawClass *cls = muscle_law_class(MUSCLE_HILL_FLV);
+    ENSURE(cls);
+    const double dt = 0.001;
+    for (int tri = 0; tri < 2; tri++) {
+        HillFlvParams p = arm26_muscle(tri);
+        p.tendon_compliant = 1;
+        const double stretch[2] = {1.0, 1.15};
+        for (int is = 0; is < 2; is++) {
+            double lmtu = p.tendon_slack_length * 1.02 + stretch[is] * p.optimal_fiber_length;
+            HillFlvLawState st;
+            MuscleLawOutput out;
+            cls->init(&p, lmtu, 0.0, &st);
+            double T = 0.0;
+            for (int k = 0; k < 3000; k++) T = cls->step(&p, &st, lmtu, 0.0, 0.6, dt, &out);
+            double lm = st.fiber_length;
+            double h = p.optimal_fiber_length * sin(p.pennation_angle);
+            double cosa = sqrt(1.0 - (h / lm) * (h / lm));
+            double strain = (lmtu - lm * cosa - p.tendon_slack_length) / p.tendon_slack_length;
+            ENSURE(strain > 0.0 && strain < 0.05);
+            ENSURE_REL(T, p.max_isometric_force * ref_thelen_fse(strain, p.tendon_strain_at_f0), 1e-9);
+            ENSURE_REL(T, ref_thelen_fiber_force_along(&p, lm, st.activation), 1e-6);
+            ENSURE_NEAR(st.activation, 0.6, 1e-9);
+        }
+    }
+    /* small tendon strain: stiff tendon (strain at F0 0.2 %) -> compliant = rigid within 1 % */
+    HillFlvParams p = arm26_muscle(0);
+    double lmtu = p.tendon_slack_length + 0.75 * p.optimal_fiber_length;
+    HillFlvParams rig = p, comp = p;
+    comp.tendon_compliant = 1;
+    comp.tendon_strain_at_f0 = 0.002;
+    HillFlvLawState sr, sc;
+    MuscleLawOutput out;
+    cls->init(&rig, lmtu, 0.0, &sr);
+    cls->init(&comp, lmtu, 0.0, &sc);
+    double Tr = 0, Tc = 0;
+    for (int k = 0; k < 3000; k++) {
+        Tr = cls->step(&rig, &sr, lmtu, 0.0, 0.8, dt, &out);
+        Tc = cls->step(&comp, &sc, lmtu, 0.0, 0.8, dt, &out);
+    }
+    double strain = (lmtu - sc.fiber_length - comp.tendon_slack_length) / comp.tendon_slack_length;
+    ENSURE(strain < 0.002);
+    ENSURE_REL(Tc, Tr, 1e-2);
+    /* OpenSim's default tendon (4 % at F0) on this long tendon (0.27 m), fibres on the ascending limb
+     * (rigid 0.75 lopt): 9 % less force, a different answer */
+    comp.tendon_strain_at_f0 = 0.04;
+    cls->init(&comp, lmtu, 0.0, &sc);
+    for (int k = 0; k < 3000; k++) Tc = cls->step(&comp, &sc, lmtu, 0.0, 0.8, dt, &out);
+    ENSURE(fabs(Tc - Tr) > 0.05 * Tr);
+    return 0;
+}
+
+/* stable at the simulator's 1 ms step: a 2 Hz, +-1 cm MTU stretch with excitation switching
+ * between 0 and 1 every 0.25 s: finite, force balance at every step, force within [0, 1.8 F0] */
+static int test_hf_compliant_law_stable(void) {
+    const MuscleLawClass *cls = muscle_law_class(MUSCLE_HILL_FLV);
+    const double dt = 0.001;
+    for (int tri = 0; tri < 2; tri++) {
+        HillFlvParams p = arm26_muscle(tri);
+        p.tendon_compliant = 1;
+        double l0 = p.tendon_slack_length * 1.02 + p.optimal_fiber_length;
+        HillFlvLawState st;
+        MuscleLawOutput out;
+        cls->init(&p, l0, 0.0, &st);
+        for (int k = 1; k <= 4000; k++) {
+            double tt = k * dt;
+            double lmtu = l0 + 0.01 * sin(2.0 * M_PI * 2.0 * tt);
+            double vmtu = 0.01 * 2.0 * M_PI * 2.0 * cos(2.0 * M_PI * 2.0 * tt);
+            double u = ((int)(tt / 0.25)) % 2 ? 1.0 : 0.0;
+            double T = cls->step(&p, &st, lmtu, vmtu, u, dt, &out);
+            ENSURE(isfinite(T) && isfinite(st.fiber_length));
+            ENSURE(T >= 0.0 && T <= 1.8 * p.max_isometric_force);
+            double h = p.optimal_fiber_length * sin(p.pennation_angle);
+            double cosa = sqrt(1.0 - (h / st.fiber_length) * (h / st.fiber_length));
+            double strain = (lmtu - st.fiber_length * cosa - p.tendon_slack_length) / p.tendon_slack_length;
+            ENSURE_NEAR(T, p.max_isometric_force * ref_thelen_fse(strain, p.tendon_strain_at_f0),
+                        1e-9 * p.max_isometric_force);
+        }
+    }
+    return 0;
+}
+
 TEST_MAIN(test_lh_defaults, test_lh_isometric_steady_state, test_lh_time_constant, test_lh_output_clamp,
           test_lh_length_tension, test_lh_stimulus_tension, test_lh_rate_and_velocity,
           test_lh_end_to_end_neuron, test_lh_stability_bound, test_neuron_steady_state, test_neuron_time_constant,
           test_neuron_dt_independence, test_hf_curve_knots, test_hf_fv_continuity, test_hf_hill_hyperbola,
           test_hf_rigid_pennation, test_hf_rigid_slack_tendon, test_hf_tendon_curve, test_hf_activation_time_constants,
           test_hf_activation_bounds, test_hf_compliant_equilibrium, test_hf_compliant_step_converges,
-          test_hf_compliant_matches_rigid_ramp)
+          test_hf_compliant_matches_rigid_ramp, test_hf_opensim_force_velocity, test_hf_compliant_law_isometric,
+          test_hf_compliant_law_stable)

@@ -61,7 +61,7 @@ static int test_biceps_impulse(void) {
     double shorten_cm = 100 * (Lb0 - Lb_min), lengthen_cm = 100 * (Lt_max - Lt0);
     double eq_deg = RAD2DEG(elev_at_5), overshoot = RAD2DEG(elev_max - elev_at_5);
     int bad = 0;
-    bad |= criterion("biceps shortening [cm]", shorten_cm, 1.5, 2.5, 2.5, 3.0);
+    bad |= criterion("biceps shortening [cm]", shorten_cm, 1.5, 2.5, 3.0, 3.5);
     bad |= criterion("triceps lengthening / biceps shortening", lengthen_cm / shorten_cm, 0.7, 1.3, 0.4, 0.55);
     bad |= criterion("forearm equilibrium above the horizontal at 5 s [deg]", eq_deg, 40, 60, 33, 39);
     bad |= criterion("overshoot before the equilibrium [deg]", overshoot, -1e9, 2.0, 4.5, 6.0);
