@@ -97,7 +97,7 @@ model:
       neuron: brachialis_mn
       path:
         - {body: humerus, point: [0.006, 0.117, 0.005]}
-        - {body: ulna, point: [0.003, -0.030, -0.008]}
+        - {body: ulna, point: [0.001, -0.032, -0.008]}
       wrap:                     # the belly over the anterior distal humerus and joint capsule (issue 13)
         - {body: humerus, center: [0.0, 0.0, 0.0], axis: [0, 0, 1], radius: 0.014, after_point: 0, side: -1}
     triceps:                    # posterior humerus -> olecranon, over the distal humerus
@@ -113,7 +113,7 @@ model:
     anconeus:                   # lateral epicondyle (posterior) -> lateral olecranon / proximal ulna
       neuron: anconeus_mn
       path:
-        - {body: humerus, point: [-0.006, 0.006, 0.028]}
+        - {body: humerus, point: [-0.008, 0.003, 0.017]}
         - {body: ulna, point: [-0.016, -0.030, 0.000]}
       wrap:
         - {body: humerus, center: [-0.003, -0.0015, 0.0], axis: [0, 0, 1], radius: 0.006,

@@ -14,20 +14,26 @@
 #   pronator_teres DAS4 PT (Holzbaur) 557.2 N 0.0492 m, 10 deg
 #   pronator_quadratus DAS4 PQ (Holzbaur) 284.7 N 0.0282 m, 10 deg
 # Tendon slack lengths are refitted, not copied: our paths start on the humerus (no
-# scapula) and are shorter than OpenSim's, so each tendon slack length is set so that the
-# fibres are at optimal length with the elbow at 90 deg and the forearm neutral:
-# l_ts = L_path(90 deg, 0 deg) - l_opt cos(pennation).
+# scapula) and are shorter than OpenSim's. Each is set so that the fibre (rigid tendon) is at
+# a chosen length where the muscle is longest over the elbow's range (flexion 0-145 deg at
+# neutral, pronation -85..85 deg at 90 deg flexion): elbow flexors (both biceps, brachialis,
+# brachioradialis) 1.2 lopt at full extension, triceps and anconeus 1.1 lopt at full flexion,
+# supinator and pronators 1.0 lopt at their longest:
+#   l_ts = L_path,max - sqrt((lambda lopt)^2 - (lopt sin(pennation))^2)
+# (issue 13: the relaxed arm then hangs at 11 deg under gravity, and the relaxed (1 %
+# activation) and passive elbow moments stay below 1 N m; the earlier fit, optimal length at
+# 90 deg, held the relaxed arm at 68 deg). tests/test_physio_arm.c checks these numbers.
 include: elbow.yaml
 model:
   muscle_defaults:
     law: hill-flv
   muscles:
-    biceps_radius: {law: hill-flv, hill_flv: {max_isometric_force: 624.3, optimal_fiber_length: 0.1157, tendon_slack_length: 0.1886, pennation_deg: 0}}
-    biceps_ulna: {law: hill-flv, hill_flv: {max_isometric_force: 435.56, optimal_fiber_length: 0.1321, tendon_slack_length: 0.1521, pennation_deg: 0}}
-    brachialis: {law: hill-flv, hill_flv: {max_isometric_force: 987.26, optimal_fiber_length: 0.0858, tendon_slack_length: 0.0273, pennation_deg: 0}}
-    triceps: {law: hill-flv, hill_flv: {max_isometric_force: 2047.12, optimal_fiber_length: 0.1138, tendon_slack_length: 0.0779, pennation_deg: 9.0}}
-    anconeus: {law: hill-flv, hill_flv: {max_isometric_force: 262.9, optimal_fiber_length: 0.0259, tendon_slack_length: 0.0519, pennation_deg: 0}}
-    brachioradialis: {law: hill-flv, hill_flv: {max_isometric_force: 272.5, optimal_fiber_length: 0.1020, tendon_slack_length: 0.1426, pennation_deg: 0}}
-    supinator: {law: hill-flv, hill_flv: {max_isometric_force: 339.1, optimal_fiber_length: 0.030, tendon_slack_length: 0.0055, pennation_deg: 0}}
-    pronator_teres: {law: hill-flv, hill_flv: {max_isometric_force: 557.2, optimal_fiber_length: 0.0492, tendon_slack_length: 0.0691, pennation_deg: 10.0}}
-    pronator_quadratus: {law: hill-flv, hill_flv: {max_isometric_force: 284.7, optimal_fiber_length: 0.0282, tendon_slack_length: 0.0010, pennation_deg: 10.0}}
+    biceps_radius: {law: hill-flv, hill_flv: {max_isometric_force: 624.3, optimal_fiber_length: 0.1157, tendon_slack_length: 0.2089, pennation_deg: 0}}
+    biceps_ulna: {law: hill-flv, hill_flv: {max_isometric_force: 435.56, optimal_fiber_length: 0.1321, tendon_slack_length: 0.1772, pennation_deg: 0}}
+    brachialis: {law: hill-flv, hill_flv: {max_isometric_force: 987.26, optimal_fiber_length: 0.0858, tendon_slack_length: 0.0496, pennation_deg: 0}}
+    triceps: {law: hill-flv, hill_flv: {max_isometric_force: 2047.12, optimal_fiber_length: 0.1138, tendon_slack_length: 0.0844, pennation_deg: 9.0}}
+    anconeus: {law: hill-flv, hill_flv: {max_isometric_force: 262.9, optimal_fiber_length: 0.0259, tendon_slack_length: 0.0288, pennation_deg: 0}}
+    brachioradialis: {law: hill-flv, hill_flv: {max_isometric_force: 272.5, optimal_fiber_length: 0.1020, tendon_slack_length: 0.1866, pennation_deg: 0}}
+    supinator: {law: hill-flv, hill_flv: {max_isometric_force: 339.1, optimal_fiber_length: 0.030, tendon_slack_length: 0.0160, pennation_deg: 0}}
+    pronator_teres: {law: hill-flv, hill_flv: {max_isometric_force: 557.2, optimal_fiber_length: 0.0492, tendon_slack_length: 0.0813, pennation_deg: 10.0}}
+    pronator_quadratus: {law: hill-flv, hill_flv: {max_isometric_force: 284.7, optimal_fiber_length: 0.0282, tendon_slack_length: 0.0149, pennation_deg: 10.0}}

@@ -7,6 +7,9 @@
 #
 # Physiological muscles (elbow_hill.yaml): the paper's linear-Hill fit gives about 6 N per
 # muscle and cannot hold even the bare forearm against gravity (biceps_impulse_gravity.yaml).
+# Pronation posture: the forearm is LOCKED at neutral (pronation 0, thumb forward) for the
+# whole sweep, so the driven biceps' supination moment is carried by the lock, not by the
+# pronators (without the lock nothing holds it: the pronators are not driven).
 include: elbow_hill.yaml
 model:
   elbow:
@@ -17,6 +20,7 @@ experiment:
   timestep: 0.001
   gravity: [0, -9.81, 0]
   initial: {flexion_deg: 90, pronation_deg: 0}
+  lock: {pronation_deg: 0}     # the sweep's pronation posture: neutral, held by the lock
   loads:
     weight:
       body: hand
