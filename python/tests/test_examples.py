@@ -13,8 +13,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "examples", "python"))
 
 # the numbers python/README_SECTION.md (the README's "## Python") states
-README_WORST_DEVIATION_DEG = 1.36
-README_SETTLING_TIME_S = 0.15
+README_WORST_DEVIATION_DEG = 0.9
+README_SETTLING_TIME_S = 0.0
 
 
 def python_section():
