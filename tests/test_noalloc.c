@@ -109,13 +109,17 @@ static const char *const k_overrides[] = {
     /* one muscle of each law: every law's step is in the measured loop */
     "model.muscles.triceps.law=hill-flv",
     "model.muscles.anconeus.law=degroote",
+    /* and hill-flv's compliant tendon (its backward-Euler fibre step) */
+    "model.muscles.brachialis.law=hill-flv",
+    "model.muscles.brachialis.hill_flv.tendon=compliant",
+    "model.muscles.brachialis.hill_flv.tendon_slack_length=0.03",
 };
 
 static ElbowModel *load_elbow(void) {
     ElbowModel *m = calloc(1, sizeof *m);
     ElbowError err = {0, ""};
     if (!m) return NULL;
-    if (run_load_model("scenes/elbow.yaml", k_overrides, 4, m, &err)) {
+    if (run_load_model("scenes/elbow.yaml", k_overrides, (int)(sizeof k_overrides / sizeof k_overrides[0]), m, &err)) {
         fprintf(stderr, "  run_load_model: %s\n", err.msg);
         model_free(m);
         free(m);

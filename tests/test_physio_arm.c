@@ -19,7 +19,8 @@
  *    at excitation 1 until activation settles, flexion locked, forearm locked at neutral): the
  *    simulated moment equals sum_i r_i F0_i (fL + fPE) cos(alpha) with OpenSim's Thelen curves
  *    written out here, and the table is printed (README). No published maximum-moment data set
- *    was reachable to hold it to within 25 %: gap. */
+ *    was reachable to hold it to within 25 %: gap.
+ * 5. The same arm with every tendon compliant settles where the rigid one does (small strains). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,10 +197,52 @@ static int test_max_isometric_moments(void) {
     return 0;
 }
 
+/* the arm with every tendon compliant (Thelen's tendon, fibre length a state, backward Euler
+ * at 1 ms) settles where the rigid-tendon arm does when the tendon strains are small: the
+ * relaxed hang and the 5 kg sweep case of loads.yaml */
+static double settle(const char *scene, const char *weight, int compliant, double *max_strain) {
+    const char *sets[] = {weight, "sweep=null", "model.muscle_defaults.hill_flv.tendon=compliant"};
+    SimState *s = make(scene, sets, compliant ? 3 : 2);
+    if (!s) return NAN;
+    long n = (long)llround(g_model.experiment.duration / g_model.experiment.timestep);
+    *max_strain = 0.0;
+    for (long k = 0; k < n; k++) {
+        if (sim_step(s)) return NAN;
+        for (int i = 0; compliant && i < g_model.nmuscles; i++) {
+            const HillFlvParams *p = &g_model.muscles[i].hill_flv;
+            double h = p->optimal_fiber_length * sin(p->pennation_angle), lm = s->muscle[i].fiber_length;
+            double e = (s->muscle[i].length - sqrt(lm * lm - h * h) - p->tendon_slack_length) / p->tendon_slack_length;
+            if (e > *max_strain) *max_strain = e;
+        }
+    }
+    if (compliant) {
+        for (int i = 0; i < g_model.nmuscles; i++)
+            if (!g_model.muscles[i].hill_flv.tendon_compliant) return NAN;
+    }
+    double q = RAD2DEG_(s->flexion);
+    sim_destroy(s);
+    return q;
+}
+
+static int test_compliant_arm_matches_rigid(void) {
+    double er = 0, ec = 0;
+    double qr = settle("scenes/loads_passive.yaml", "experiment.loads.weight.weight_kg=0", 0, &er);
+    double qc = settle("scenes/loads_passive.yaml", "experiment.loads.weight.weight_kg=0", 1, &ec);
+    printf("  relaxed hang: rigid %.2f deg, compliant %.2f deg (largest tendon strain %.4f)\n", qr, qc, ec);
+    ENSURE(ec > 0.0 && ec < 0.01);
+    ENSURE(fabs(qc - qr) < 2.0);
+    qr = settle("scenes/loads.yaml", "experiment.loads.weight.weight_kg=5", 0, &er);
+    qc = settle("scenes/loads.yaml", "experiment.loads.weight.weight_kg=5", 1, &ec);
+    printf("  5 kg, flexors at 25 %%: rigid %.2f deg, compliant %.2f deg (largest tendon strain %.4f)\n", qr, qc, ec);
+    ENSURE(ec > 0.0 && ec < 0.03);
+    ENSURE(fabs(qc - qr) < 1.0);
+    return 0;
+}
+
 static int test_cleanup(void) {
     model_free(&g_model);
     return 0;
 }
 
 TEST_MAIN(test_moment_arm_windows, test_relaxed_arm_hangs_near_extension, test_passive_and_relaxed_moments_below_1Nm,
-          test_max_isometric_moments, test_cleanup)
+          test_max_isometric_moments, test_compliant_arm_matches_rigid, test_cleanup)
