@@ -96,6 +96,42 @@ static int test_moment_arm_windows(void) {
     return 0;
 }
 
+/* against a published model: MyoElbow_2dof6muscles (MyoSuite; MyoHub/myo_sim@2cef88548167,
+ * OpenSim arm26 = Holzbaur, Murray & Delp 2005 geometry converted to MuJoCo), moment arms [cm]
+ * recomputed with MuJoCo 2.2.2 from its sites and TRI_wrap cylinder
+ * (tools/myoelbow_moment_arms/, -dL/dq), 0-120 deg every 15 deg. BIC = BIClong = BICshort (they
+ * share their last two sites), TRI = the long and lateral heads (the medial head is equal to
+ * 0.1 mm). A model, not measurements: it has no spread, so the acceptance is +-1.0 cm and the
+ * differences are printed (README). */
+static int test_moment_arms_vs_myoelbow(void) {
+    static const double bic[9] = {0.94, 1.82, 2.65, 3.40, 4.05, 4.56, 4.88, 4.92, 4.57};
+    static const double bra[9] = {1.51, 1.39, 1.30, 1.25, 1.67, 2.02, 2.27, 2.39, 2.35};
+    static const double tri[9] = {-2.01, -2.38, -2.41, -2.30, -2.12, -1.97, -1.99, -1.99, -1.97};
+    const char *ours[4] = {"biceps_radius", "biceps_ulna", "brachialis", "triceps"};
+    const double *ref[4] = {bic, bic, bra, tri};
+    SimState *s = make("scenes/elbow.yaml", NULL, 0);
+    ENSURE(s);
+    printf("  flexion_deg  ours - MyoElbow [cm]: biceps_radius-BIC biceps_ulna-BIC brachialis-BRA triceps-TRI\n");
+    double worst[4] = {0, 0, 0, 0};
+    for (int k = 0; k < 9; k++) {
+        sim_set_coordinates(s, DEG2RAD_(15.0 * k), 0.0, 0.0, 0.0);
+        sim_stage_geometry(s);
+        printf("  %5d", 15 * k);
+        for (int j = 0; j < 4; j++) {
+            int i = model_find_muscle(&g_model, ours[j]);
+            ENSURE(i >= 0);
+            double d = 100.0 * s->muscle[i].moment_arm[0] - ref[j][k];
+            printf(" %+6.2f", d);
+            if (fabs(d) > fabs(worst[j])) worst[j] = d;
+        }
+        printf("\n");
+    }
+    printf("  worst: %+.2f %+.2f %+.2f %+.2f cm\n", worst[0], worst[1], worst[2], worst[3]);
+    for (int j = 0; j < 4; j++) ENSURE(fabs(worst[j]) <= 1.0);
+    sim_destroy(s);
+    return 0;
+}
+
 /* ---------------------------------------------------------------------------------------------
  * 2. the relaxed arm under gravity
  * ------------------------------------------------------------------------------------------- */
@@ -244,5 +280,5 @@ static int test_cleanup(void) {
     return 0;
 }
 
-TEST_MAIN(test_moment_arm_windows, test_relaxed_arm_hangs_near_extension, test_passive_and_relaxed_moments_below_1Nm,
+TEST_MAIN(test_moment_arm_windows, test_moment_arms_vs_myoelbow, test_relaxed_arm_hangs_near_extension, test_passive_and_relaxed_moments_below_1Nm,
           test_max_isometric_moments, test_compliant_arm_matches_rigid, test_cleanup)
