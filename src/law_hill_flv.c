@@ -31,7 +31,8 @@
  *                x0 = (f0 - 1)(Flen - 1) / (c (1 + 1/Af)(Flen - f0)), thr = fv_extrap_threshold
  *                (a threshold at or below 1/Flen: linear from v = 0 with the eccentric slope)
  *   pennation, constant thickness (fixed-width parallelogram): h = lopt sin(alpha0),
- *                         sin(alpha) = h / lm; lm >= lmin = max(0.01 lopt, h / sin(acos 0.1))   (3.5)
+ *                         sin(alpha) = h / lm; lm >= lmin = max(0.01 lopt, h / sin(alpha_max))   (3.5)
+ *                         (alpha_max = max_pennation, OpenSim's maximum_pennation_angle acos(0.1))
  *   rigid tendon:         lm = sqrt((Lmtu - lts)^2 + h^2), cos(alpha) = (Lmtu - lts)/lm,
  *                         dlm/dt = (dLmtu/dt) cos(alpha)                                      (3.6)
  *                         an MTU too short for that (Lmtu - lts below the shortest fibre's
@@ -102,6 +103,7 @@ HillFlvParams hill_flv_default_params(void) {
     p.fv_extrap_threshold = 0.95;
     p.tendon_strain_at_f0 = 0.04;
     p.tendon_compliant = 0;
+    p.max_pennation = 84.26082952273325 * 0.017453292519943295; /* acos(0.1), as the schema stores it */
     p.tau_act = 0.015;
     p.tau_deact = 0.050;
     p.min_activation = 0.01;
@@ -166,10 +168,11 @@ static double hill_flv_height(const HillFlvParams *p) {
     return p->optimal_fiber_length * sin(p->pennation_angle);
 }
 
-/* eq. (3.5): 1 % of lopt, or the length at OpenSim's maximum pennation acos(0.1) */
+/* eq. (3.5): 1 % of lopt, or the length at the maximum pennation (OpenSim's acos(0.1)) */
 double hill_flv_min_fiber_length(const HillFlvParams *p) {
     double lmin_abs = 0.01 * p->optimal_fiber_length;
-    double lmin_pen = fabs(hill_flv_height(p)) / sqrt(1.0 - 0.1 * 0.1);
+    double s = sin(p->max_pennation);
+    double lmin_pen = s > 0.0 ? fabs(hill_flv_height(p)) / s : 0.0;
     return lmin_abs > lmin_pen ? lmin_abs : lmin_pen;
 }
 
@@ -387,6 +390,8 @@ static const SchemaKey hill_flv_keys[] = {
      .help = "rigid, or compliant: Thelen's tendon curve, fibre length a state (backward Euler)"},
     HF_NUM("tendon_strain_at_f0", tendon_strain_at_f0, "", 0, 0.04, 0, 1, SCHEMA_LO_OPEN,
            "compliant tendon: tendon strain at F0 (OpenSim FmaxTendonStrain)"),
+    HF_NUM("max_pennation_deg", max_pennation, "deg", 0.017453292519943295, 84.26082952273325, 0, 90,
+           SCHEMA_LO_OPEN, "largest pennation: sets the shortest fibre (OpenSim maximum_pennation_angle, acos 0.1)"),
     HF_NUM("activation_time_constant", tau_act, "s", 0, 0.015, 0, 10, SCHEMA_LO_OPEN, "activation time constant"),
     HF_NUM("deactivation_time_constant", tau_deact, "s", 0, 0.050, 0, 10, SCHEMA_LO_OPEN, "deactivation time constant"),
     HF_NUM("min_activation", min_activation, "", 0, 0.01, 0, 1, SCHEMA_HI_OPEN, "lower bound of activation"),

@@ -27,6 +27,8 @@ typedef struct {
     double tendon_strain_at_f0;      /* tendon strain at F0 (FmaxTendonStrain), compliant tendon only, - */
     int tendon_compliant;            /* 0 = rigid tendon (default), 1 = Thelen's compliant tendon with
                                         the fibre length as a state */
+    double max_pennation;            /* largest pennation angle (sets the shortest fibre), rad; OpenSim
+                                        maximum_pennation_angle acos(0.1) */
     double tau_act;                  /* activation time constant, s */
     double tau_deact;                /* deactivation time constant, s */
     double min_activation;           /* lower bound of activation (and of the excitation used), - */
@@ -73,7 +75,7 @@ double hill_flv_passive_fl(const HillFlvParams *p, double lm_norm);
 double hill_flv_fv(const HillFlvParams *p, double v_norm);
 /* Thelen tendon force-strain: exponential toe to 0.33 F0, then linear; 1 at tendon_strain_at_f0 */
 double hill_flv_tendon_fl(const HillFlvParams *p, double tendon_strain);
-/* minimum fibre length: max(0.01 lopt, h / sin(acos(0.1))), h = lopt sin(alpha0), m */
+/* minimum fibre length: max(0.01 lopt, h / sin(max_pennation)), h = lopt sin(alpha0), m */
 double hill_flv_min_fiber_length(const HillFlvParams *p);
 
 /* rigid tendon: lm = sqrt((Lmtu - lts)^2 + h^2), cos(alpha) = (Lmtu - lts)/lm,

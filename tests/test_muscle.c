@@ -482,6 +482,11 @@ static int test_hf_rigid_pennation(void) {
     r = hill_flv_rigid(&p, 0.15, -1.0, 1.0);
     ENSURE(r.fiber_at_min);
     ENSURE_REL(r.fiber_length, hill_flv_min_fiber_length(&p), 1e-12);
+    /* the shortest fibre is h / sin(max_pennation): OpenSim's acos(0.1) by default, settable */
+    ENSURE_REL(hill_flv_min_fiber_length(&p), 0.05 / sqrt(1.0 - 0.01), 1e-12);
+    HillFlvParams q = p;
+    q.max_pennation = asin(0.5); /* 30 deg: lmin = 0.05 / 0.5 */
+    ENSURE_REL(hill_flv_min_fiber_length(&q), 0.10, 1e-12);
     ENSURE(isfinite(r.tendon_force) && r.tendon_force >= 0.0);
     return 0;
 }
