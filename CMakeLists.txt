@@ -203,6 +203,7 @@ if(ELBOW_BUILD_TESTS)
   elbow_add_test(test_reactions)
   elbow_add_test(test_invdyn)
   elbow_add_test(test_staticopt)
+  elbow_add_test(test_physio_arm)
   add_test(NAME test_include_graph COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_include_graph.sh)
   add_test(NAME test_schema_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_schema_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md)
   add_test(NAME test_paper_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_paper_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md
