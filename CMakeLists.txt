@@ -16,6 +16,7 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
+pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # landmark fits (src/landmark_fit.c)
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -81,8 +82,9 @@ elbow_layer(elbow_core
   src/sim.c         # ElbowModel -> ODE state, staged step, coordinates, residuals
   src/reactions.c   # joint reaction forces from ODE joint feedback
   src/invdyn.c      # inverse dynamics through ODE, zero-lag low-pass, muscle capacity
+  src/landmark_fit.c # similarity / affine / thin-plate-spline landmark fits (GSL)
 )
-target_link_libraries(elbow_core_obj PUBLIC PkgConfig::ODE m)
+target_link_libraries(elbow_core_obj PUBLIC PkgConfig::ODE PkgConfig::GSL m)
 
 elbow_layer(elbow_io
   src/schema_read.c # schema machinery: YAML tree -> struct through a section's table
@@ -91,6 +93,7 @@ elbow_layer(elbow_io
   src/mesh.c        # assimp import and mesh topology checks
   src/model_meshes.c # model_finalize: load the meshes, then model_derive (core)
   src/output.c      # run folder, CSV, metadata
+  src/landmarks.c   # 3D Slicer markups files (.mrk.json, .fcsv) -> landmarks
 )
 target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG)
 
@@ -120,6 +123,7 @@ elbow_layer(elbow_app
   src/api.c         # the public C API (include/elbowsim/elbowsim.h)
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
+  src/register.c    # elbowsim register: a template model mapped onto the user's bones by landmark fits
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
 
@@ -156,7 +160,7 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
-set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
+set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt gsl")
 if(ELBOW_WITH_RENDER)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()

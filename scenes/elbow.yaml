@@ -7,6 +7,13 @@
 # Frame (reference pose = the meshes' anatomical position: elbow extended, forearm
 # supinated): x anterior, y superior, z lateral (right arm); metres; origin on the
 # flexion axis. Landmarks: meshes/landmarks.txt.
+#
+# Each bone's `landmarks` (used by `elbowsim register` to map this model onto other bones)
+# are meshes/landmarks.txt's, plus four placed from the joint centres and joint radii there:
+# trochlear_notch_centre = the trochlea centre (the notch wraps round it); radial_notch_centre
+# = the radial head centre moved medially by its radius + the 1.2 mm joint gap; ulnar_notch_centre
+# = the ulnar head centre moved laterally by its radius + the gap; lesser_tubercle = the most
+# anterior point of the humerus' lesser tubercle (tools/meshgen.c's ellipsoid).
 model:
   bodies:
     # Segment masses and inertias (kg, kg m^2, about the COM, body axes = reference axes)
@@ -14,16 +21,36 @@ model:
     # the shape, the segments (bone + soft tissue) give the mass. Forearm + hand = 1.6725 kg.
     humerus:
       mesh: ../meshes/humerus.obj
+      landmarks:
+        trochlea_centre: [0.0, 0.0, -0.010]
+        capitulum_centre: [0.0, 0.0, 0.012]
+        medial_epicondyle: [0.0, 0.005, -0.035]
+        lateral_epicondyle: [0.0, 0.005, 0.030]
+        humeral_head_centre: [-0.005, 0.280, -0.008]
+        lesser_tubercle: [0.019, 0.262, -0.002]
       mass: 2.0325
       com: [0.0, 0.116, -0.005]
       inertia: [0.011946, 0.004121, 0.013409, 0, 0, 0]
     ulna:
       mesh: ../meshes/ulna.obj
+      landmarks:
+        olecranon_tip: [-0.020, 0.020, -0.010]
+        coronoid_tip: [0.012, -0.010, -0.010]
+        trochlear_notch_centre: [0.0, 0.0, -0.010]
+        radial_notch_centre: [0.0, -0.018, -0.0002]
+        ulnar_head_centre: [0.0, -0.228, -0.004]
+        ulnar_styloid_tip: [-0.004, -0.242, -0.008]
       mass: 0.6075
       com: [0.0, -0.114, -0.007]
       inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]
     radius:
       mesh: ../meshes/radius.obj
+      landmarks:
+        radial_head_centre: [0.0, -0.018, 0.012]
+        radial_tuberosity: [0.006, -0.040, 0.008]
+        ulnar_notch_centre: [0.0, -0.228, 0.0052]
+        distal_radius_centre: [0.0, -0.236, 0.020]
+        radial_styloid_tip: [0.0, -0.250, 0.030]
       mass: 0.6075
       com: [0.0, -0.133, 0.020]
       inertia: [0.002962, 0.000618, 0.003213, 0, 0, 0]

@@ -9,6 +9,7 @@
 #include "interrupt.h"
 #include "output.h"
 #include "plot.h"
+#include "register.h"
 #include "run.h"
 #include "scene.h"
 #include "study.h"
@@ -22,6 +23,7 @@ static void usage(FILE *f) {
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
             "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
+            "       elbowsim register <template.yaml> --bones BONES.yaml -o OUT.yaml [--fit similarity|affine|tps] [--max-residual MM] [--force]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
             "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
             "       elbowsim --version | --help\n"
@@ -40,6 +42,9 @@ static void usage(FILE *f) {
             "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
             "  --cutoff  low-pass cut-off of the motion [Hz], default 6 (zero-lag 4th-order Butterworth); 0 = none\n"
             "  --passive inverse dynamics: include the passive muscle forces and the joint damping\n"
+            "  register  map the template's muscles, wraps and joint centres onto your bones by a landmark\n"
+            "            fit per bone (default similarity); writes OUT.yaml (--force replaces it) and prints\n"
+            "            each landmark's residual, warning above --max-residual (default 5 mm)\n"
             "\n"
             "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
             "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
@@ -59,6 +64,53 @@ static int stdout_checked(int rc) {
 }
 
 static int real_main(int argc, char **argv);
+
+static int register_main(int argc, char **argv) {
+    RegisterOptions o = {0};
+    o.fit = FIT_SIMILARITY;
+    o.warn_residual = 0.005;
+    o.report = stdout;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--bones") && v) {
+            o.bones_path = v, i++;
+        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && v) {
+            o.out_path = v, i++;
+        } else if (!strcmp(a, "--fit") && v) {
+            int k = model_enum_index(fit_kind_names, FIT_KIND_COUNT, v);
+            if (k < 0) {
+                fprintf(stderr, "elbowsim: --fit takes similarity, affine or tps, not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            o.fit = (FitKind)k, i++;
+        } else if (!strcmp(a, "--max-residual") && v) {
+            char *end;
+            double mm = strtod(v, &end);
+            if (*end || !(mm > 0 && mm <= 1000)) {
+                fprintf(stderr, "elbowsim: --max-residual takes millimetres in (0, 1000], not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            o.warn_residual = mm / 1000, i++;
+        } else if (!strcmp(a, "--force")) {
+            o.force = 1;
+        } else if (a[0] == '-' || o.template_path) {
+            fprintf(stderr, "elbowsim: register: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return ELBOW_EXIT_USAGE;
+        } else {
+            o.template_path = a;
+        }
+    }
+    if (!o.template_path || !o.bones_path || !o.out_path) {
+        fprintf(stderr, "elbowsim: register needs a template scene, --bones FILE and -o OUT.yaml\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    int rc = register_scene(&o, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
 
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
@@ -192,6 +244,7 @@ static int real_main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
+    if (!strcmp(cmd, "register")) return register_main(argc, argv);
     if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);

@@ -49,6 +49,26 @@ const char *model_camera_problem(const RenderDef *r, const char **key) {
     return NULL;
 }
 
+/* anatomical landmarks a body may name (README "Your own bones"); the shipped meshes' values
+ * are in meshes/landmarks.txt */
+const char *const landmark_names[] = {
+    "trochlea_centre", "capitulum_centre", "medial_epicondyle", "lateral_epicondyle", "humeral_head_centre",
+    "lesser_tubercle",
+    "olecranon_tip", "coronoid_tip", "trochlear_notch_centre", "radial_notch_centre", "ulnar_head_centre",
+    "ulnar_styloid_tip",
+    "radial_head_centre", "radial_tuberosity", "ulnar_notch_centre", "distal_radius_centre", "radial_styloid_tip", NULL};
+const char *const landmark_bones[] = {
+    "humerus", "humerus", "humerus", "humerus", "humerus", "humerus",
+    "ulna", "ulna", "ulna", "ulna", "ulna", "ulna",
+    "radius", "radius", "radius", "radius", "radius", NULL};
+const char *const mesh_coordinates_names[MESH_COORDINATES_COUNT] = {"lps", "ras"};
+
+int model_landmark_index(const char *name) {
+    for (int i = 0; landmark_names[i]; i++)
+        if (!strcmp(landmark_names[i], name)) return i;
+    return -1;
+}
+
 int model_find_body(const ElbowModel *m, const char *name) {
     for (int i = 0; i < m->nbodies; i++)
         if (strcmp(m->bodies[i].name, name) == 0) return i;

@@ -31,6 +31,29 @@
 #define ELBOW_MAX_LOADS 32
 #define ELBOW_MAX_PATH_POINTS 16
 #define ELBOW_MAX_WARNINGS 16
+#define ELBOW_MAX_LANDMARKS 32
+
+/* how a mesh file's axes are meant (3D Slicer writes LPS by default since 4.11; RAS = its
+ * older default): only used to convert a landmarks file noting the other system */
+typedef enum { MESH_COORDS_LPS = 0, MESH_COORDS_RAS } MeshCoordinates;
+#define MESH_COORDINATES_COUNT 2
+extern const char *const mesh_coordinates_names[MESH_COORDINATES_COUNT]; /* lps, ras */
+
+/* an anatomical landmark of a body: a named point picked on its mesh */
+typedef struct {
+    char name[ELBOW_NAME_MAX];   /* from the landmark vocabulary (landmark_names) */
+    double file_point[3];        /* [mesh file units] the mesh file's own frame, as given
+                                    (a Slicer file's point converted to mesh_coordinates) */
+    double point[3];             /* [m] reference frame: the body's mesh placement applied */
+    char where[160];             /* "file:line:col" it was given at, for messages */
+} LandmarkDef;
+
+/* the landmark names a body may use, with the bone each belongs to ("humerus", "ulna",
+ * "radius"), NULL-terminated */
+extern const char *const landmark_names[];
+extern const char *const landmark_bones[];
+/* index into landmark_names, or -1 */
+int model_landmark_index(const char *name);
 
 typedef enum {
     MASS_FROM_DENSITY = 0, /* mesh volume x density (dMassSetTrimesh) */
@@ -50,6 +73,9 @@ typedef struct {
     int weld_to;                      /* index of the body this one is rigidly part of, -1 none */
     double color[3];                  /* render colour, 0..1 */
     char where[ELBOW_PATH_MAX + 32];  /* "file:line:col" of its key in the scene, for messages */
+    int mesh_coordinates;             /* MeshCoordinates of the mesh file (landmark files only) */
+    int nlandmarks;
+    LandmarkDef landmarks[ELBOW_MAX_LANDMARKS]; /* anatomical landmarks, in the order given */
 } BodyDef;
 
 typedef enum {

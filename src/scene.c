@@ -17,6 +17,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "landmarks.h"
 #include "scene_schema.h"
 #include "schema_read.h"
 #include "vec3.h"
@@ -502,7 +503,81 @@ static int read_mesh(Walk *w, BodyDef *b, const SNode *bn) {
     return 0;
 }
 
-static int read_bodies(Walk *w, ElbowModel *m, SNode *model) {
+/* landmarks: {name: [x, y, z], ...} in the mesh file's units and frame, or a Slicer markups
+ * file; each placed in the reference frame like the mesh (v' = R (scale v) + t) */
+static int read_landmarks(Walk *w, BodyDef *b, const SNode *bn) {
+    SNode *ln = take(bn, "landmarks");
+    if (!ln) return 0;
+    static const SchemaKey point_key = {.name = "landmarks", .type = SCHEMA_VEC, .count = 3, .unit = "mesh file units",
+                                        .scale = 1, .lo = -1e7, .hi = 1e7};
+    b->nlandmarks = 0;
+    if (ln->kind == SN_SCALAR) {
+        char dir[ELBOW_PATH_MAX], path[ELBOW_PATH_MAX];
+        stree_dir_of(ln->file, dir, sizeof dir);
+        if (!ln->text[0]) return fail_at(w, ln, "landmarks", "expected a landmark file name or a mapping {name: [x, y, z]}");
+        if (ln->text[0] == '/' || strncmp(ln->file, "--set", 5) == 0) snprintf(path, sizeof path, "%s", ln->text);
+        else if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, ln->text) >= sizeof path)
+            return fail_at(w, ln, "landmarks", "path too long");
+        ElbowError e2 = {0, ""};
+        if (landmarks_read_file(path, (MeshCoordinates)b->mesh_coordinates, b->landmarks, ELBOW_MAX_LANDMARKS,
+                                &b->nlandmarks, &e2))
+            return fail_at(w, ln, "landmarks", "%s", e2.msg);
+    } else if (ln->kind == SN_MAP) {
+        for (SNode *c = ln->child; c; c = c->next) {
+            if (b->nlandmarks >= ELBOW_MAX_LANDMARKS)
+                return fail_at(w, c, "landmarks", "more than %d landmarks on one body", ELBOW_MAX_LANDMARKS);
+            LandmarkDef *l = &b->landmarks[b->nlandmarks++];
+            memset(l, 0, sizeof *l);
+            snprintf(l->name, sizeof l->name, "%s", c->key);
+            if (snprintf(l->where, sizeof l->where, "%s:%d:%d", c->file, c->key_line, c->key_col) >= (int)sizeof l->where)
+                l->where[sizeof l->where - 1] = '\0';
+            char s2[512];
+            push(w, "landmarks", s2, sizeof s2);
+            SchemaKey k = point_key;
+            k.name = c->key;
+            int rc = schema_read_value(w, &k, c, l->file_point);
+            pop(w, s2);
+            if (rc) return w->err->code;
+        }
+    } else {
+        return fail_at(w, ln, "landmarks", "expected a mapping {name: [x, y, z], ...} or a 3D Slicer markups file "
+                                           "(.mrk.json, .fcsv), got %s", kind_name(ln));
+    }
+    double R[9];
+    const MeshPlacement *pl = &b->placement;
+    m3_from_xyz_body(R, DEG2RAD(pl->rotation_deg[0]), DEG2RAD(pl->rotation_deg[1]), DEG2RAD(pl->rotation_deg[2]));
+    for (int i = 0; i < b->nlandmarks; i++) {
+        LandmarkDef *l = &b->landmarks[i];
+        if (model_landmark_index(l->name) < 0) {
+            int nnames = 0;
+            while (landmark_names[nnames]) nnames++;
+            const char *sug = stree_suggest(l->name, landmark_names, nnames);
+            char list[1024] = "";
+            for (int k = 0; landmark_names[k]; k++) {
+                strcat(list, landmark_names[k]);
+                if (landmark_names[k + 1]) strcat(list, ", ");
+            }
+            return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s: %s.landmarks: unknown landmark '%.60s'%s%s%s; landmarks are: %s",
+                              l->where, w->path, l->name, sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "", list);
+        }
+        for (int k = 0; k < i; k++)
+            if (!strcmp(b->landmarks[k].name, l->name))
+                return elbow_fail(w->err, ELBOW_EXIT_SCENE, "%s: %s.landmarks: landmark '%s' given twice (first at %s)",
+                                  l->where, w->path, l->name, b->landmarks[k].where);
+        double v[3];
+        v3_scale(v, l->file_point, pl->scale);
+        m3_mulv(l->point, R, v);
+        v3_add(l->point, l->point, pl->translation);
+    }
+    return 0;
+}
+
+static int read_bodies_opt(Walk *w, ElbowModel *m, SNode *model, int mass_optional);
+static int read_bodies(Walk *w, ElbowModel *m, SNode *model) { return read_bodies_opt(w, m, model, 0); }
+
+/* mass_optional: a body without density, mass, com or inertia is accepted (mass 0: given
+ * elsewhere, the bones file of `register`) */
+static int read_bodies_opt(Walk *w, ElbowModel *m, SNode *model, int mass_optional) {
     SNode *bodies;
     if (get_map(w, model, "bodies", &bodies)) return w->err->code;
     if (!bodies || !bodies->child)
@@ -525,11 +600,57 @@ static int read_bodies(Walk *w, ElbowModel *m, SNode *model) {
         if (c->kind != SN_MAP) return fail_at(w, c, "", "expected a mapping of body keys, got %s", kind_name(c));
         if (schema_read(w, &scene_body_schema, c, &m->bodies[i])) return w->err->code;
         if (read_mesh(w, &m->bodies[i], c)) return w->err->code;
-        if (scene_cross_checks(w, m, &scene_body_schema, c, &m->bodies[i])) return w->err->code;
+        if (read_landmarks(w, &m->bodies[i], c)) return w->err->code;
+        int no_mass = !stree_get(c, "density") && !stree_get(c, "mass") && !stree_get(c, "com") && !stree_get(c, "inertia");
+        if (mass_optional && no_mass) {
+            m->bodies[i].mass_source = MASS_EXPLICIT;
+            m->bodies[i].mass = 0;
+        } else if (scene_cross_checks(w, m, &scene_body_schema, c, &m->bodies[i])) {
+            return w->err->code;
+        }
         pop(w, s2);
     }
     pop(w, saved);
     return scene_cross_checks(w, m, &scene_model_schema, model, NULL);
+}
+
+/* every landmark sits on the bone it belongs to; a joint centre far from the landmark that
+ * marks it is a warning (the landmark or the centre is misplaced) */
+static int check_landmark_roles(Walk *w, ElbowModel *m) {
+    (void)w;
+    const ElbowDef *d = &m->elbow;
+    for (int i = 0; i < m->nbodies; i++) {
+        const BodyDef *b = &m->bodies[i];
+        const char *role = i == d->humerus ? "humerus" : i == d->ulna ? "ulna" : i == d->radius ? "radius" : NULL;
+        for (int k = 0; k < b->nlandmarks; k++) {
+            const LandmarkDef *l = &b->landmarks[k];
+            const char *bone = landmark_bones[model_landmark_index(l->name)];
+            if (!role || strcmp(role, bone))
+                return elbow_fail(w->err, ELBOW_EXIT_SCENE,
+                                  "%s: model.bodies.%s.landmarks: '%s' is a landmark of the %s, but body '%s' is %s%s "
+                                  "(model.elbow names the humerus, ulna and radius)",
+                                  l->where, b->name, l->name, bone, b->name, role ? "the " : "not one of the three bones",
+                                  role ? role : "");
+        }
+    }
+    static const char *const names[3] = {"trochlea_centre", "capitulum_centre", "ulnar_head_centre"};
+    static const char *const keys[3] = {"trochlea", "capitulum", "druj"};
+    const double *centres[3] = {d->trochlea, d->capitulum, d->druj};
+    const int bodies[3] = {d->humerus, d->humerus, d->ulna};
+    for (int c = 0; c < 3; c++) {
+        const BodyDef *b = &m->bodies[bodies[c]];
+        for (int k = 0; k < b->nlandmarks; k++) {
+            if (strcmp(b->landmarks[k].name, names[c])) continue;
+            double dist = v3_dist(b->landmarks[k].point, centres[c]);
+            if (dist > 0.005) {
+                char msg[256];
+                snprintf(msg, sizeof msg, "model.elbow.%s is %.1f mm from the %s's landmark %s (%s)", keys[c], 1000 * dist,
+                         b->name, names[c], b->landmarks[k].where);
+                scene_warn(m, msg);
+            }
+        }
+    }
+    return 0;
 }
 
 static int read_elbow(Walk *w, ElbowModel *m, SNode *model) {
@@ -548,7 +669,7 @@ static int read_elbow(Walk *w, ElbowModel *m, SNode *model) {
     m3_from_xyz_body(d->humerus_rotation, DEG2RAD(rot[0]), DEG2RAD(rot[1]), DEG2RAD(rot[2]));
     if (scene_cross_checks(w, m, &scene_elbow_schema, e, d)) return w->err->code;
     pop(w, saved);
-    return 0;
+    return check_landmark_roles(w, m);
 }
 
 /* a time table [[t, v1, ..., v_{ncols-1}], ...] with strictly increasing t; owned copy;
@@ -853,6 +974,27 @@ int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowErr
     return 0;
 }
 
+static const SchemaKey bones_keys[] = {
+    {.name = "bodies", .type = SCHEMA_CUSTOM, .unit = "", .flags = SCHEMA_REQUIRED | SCHEMA_NAMED, .sub = &scene_body_schema,
+     .help = "the user's bones", .value_type = SCHEMA_CUSTOM},
+};
+static const SchemaSection bones_schema = {"", bones_keys, 1, "a bones file"};
+
+int scene_load_bodies(const char *path, ElbowModel *m, ElbowError *err) {
+    SNode *root = stree_load(path, err);
+    if (!root) return err->code ? err->code : ELBOW_EXIT_SCENE;
+    Walk w;
+    memset(&w, 0, sizeof w);
+    w.err = err;
+    w.resolve = resolve_ref;
+    w.ctx = m;
+    snprintf(m->scene_path, sizeof m->scene_path, "%s", path);
+    int rc = schema_read(&w, &bones_schema, root, m);
+    if (!rc) rc = read_bodies_opt(&w, m, root, 1);
+    stree_free(root);
+    return rc ? err->code : 0;
+}
+
 void scene_print_reference(FILE *f, int markdown) {
     if (markdown) schema_markdown(f, &scene_schema);
     else schema_text(f, &scene_schema);
@@ -896,6 +1038,7 @@ static int write_omit(void *ctx, const SchemaSection *s, const SchemaKey *k, con
     if (s == &scene_body_schema) {
         const BodyDef *b = obj;
         if (!strcmp(n, "mesh")) return !b->mesh_path[0];
+        if (!strcmp(n, "landmarks")) return b->nlandmarks == 0;
         if (!strcmp(n, "density")) return b->mass_source != MASS_FROM_DENSITY;
         if (!strcmp(n, "mass")) return b->mass_source == MASS_FROM_DENSITY;
         if (!strcmp(n, "com") || !strcmp(n, "inertia")) return b->mass_source != MASS_EXPLICIT;
@@ -993,6 +1136,20 @@ static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const Schema
     if (s == &scene_experiment_schema) {
         if (!strcmp(n, "loads")) return write_named(f, &scene_load_schema, m->loads, sizeof m->loads[0], m->nloads, indent + 2, &wr);
         return write_named(f, &scene_stimulus_schema, m->stimuli, sizeof m->stimuli[0], m->nstimuli, indent + 2, &wr);
+    }
+    if (s == &scene_body_schema && !strcmp(n, "landmarks")) { /* inline, as the mesh file's numbers */
+        const BodyDef *b = obj;
+        fputc('\n', f);
+        for (int i = 0; i < b->nlandmarks; i++) {
+            fprintf(f, "%*s%s: [", indent + 2, "", b->landmarks[i].name);
+            for (int c = 0; c < 3; c++) {
+                char t[40];
+                schema_format_double(b->landmarks[i].file_point[c], t, sizeof t);
+                fprintf(f, "%s%s", c ? ", " : "", t);
+            }
+            fputs("]\n", f);
+        }
+        return 0;
     }
     if (s == &scene_body_schema) { /* mesh */
         char real[PATH_MAX];

@@ -12,6 +12,10 @@
  * file:line:col and the key. */
 int scene_load(const char *path, const char *const *overrides, int noverrides, ElbowModel *m,
                ElbowError *err);
+/* reads a bones file (elbowsim register): a mapping `bodies:` with the keys of model.bodies;
+ * a body may leave out its mass (mass_source MASS_EXPLICIT with mass 0 then). Fills only
+ * m->bodies and m->nbodies (model_init first). */
+int scene_load_bodies(const char *path, ElbowModel *m, ElbowError *err);
 /* the same from an already merged tree (tests, fuzzing); `scene_path` labels the model */
 int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowError *err);
 /* writes the fully resolved model (every key, defaults filled in) as a scene file that

@@ -88,6 +88,10 @@ static const SchemaKey body_keys[] = {
     VEC(BodyDef, "inertia", inertia, 6, "kg m^2", 1, -1e3, 1e3, OPT, "Ixx Iyy Izz Ixy Ixz Iyz about the COM (tensor entries, Ixy = -sum m x y)", 0),
     REF(BodyDef, "weld_to", weld_to, "body", 0, "rigidly part of another body (the hand on the radius)"),
     VEC(BodyDef, "color", color, 3, "", 1, 0, 1, 0, "render colour (bone)", 0.89, 0.85, 0.76),
+    CUSTOM("landmarks", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "none", "a mapping or a .mrk.json / .fcsv file",
+           "anatomical landmarks in the mesh file's units and frame: {name: [x, y, z], ...}, or a 3D Slicer markups file (relative to the scene file)"),
+    ENUM(BodyDef, "mesh_coordinates", mesh_coordinates, mesh_coordinates_names, MESH_COORDINATES_COUNT, MESH_COORDS_LPS, 0,
+         "the mesh file's axes (Slicer's default lps, or ras): a landmarks file in the other system is converted (x, y negated)"),
 };
 SECTION(scene_body_schema, "model.bodies.*name*", body_keys, "a rigid body (up to 16)");
 

@@ -383,7 +383,7 @@ static void diag_silent(struct fy_diag *diag, void *user, const char *buf, size_
     (void)diag; (void)user; (void)buf; (void)len;
 }
 
-static struct fy_parser *parser_new(void) {
+static struct fy_parser *parser_new(int json) {
     struct fy_diag_cfg dcfg;
     fy_diag_cfg_default(&dcfg);
     dcfg.fp = NULL;
@@ -393,7 +393,7 @@ static struct fy_parser *parser_new(void) {
     if (diag) fy_diag_set_collect_errors(diag, true);
     struct fy_parse_cfg cfg;
     memset(&cfg, 0, sizeof cfg);
-    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG;
+    cfg.flags = FYPCF_QUIET | FYPCF_COLLECT_DIAG | (json ? FYPCF_JSON_FORCE : 0);
     cfg.diag = diag;
     struct fy_parser *p = fy_parser_create(&cfg);
     if (diag) fy_diag_unref(diag); /* the parser holds its own reference */
@@ -442,9 +442,9 @@ static int check_utf8(const char *name, const char *text, size_t len, ElbowError
     return 0;
 }
 
-static SNode *parse_text(const char *name, const char *text, size_t len, LoadCtx *ctx, ElbowError *err) {
+static SNode *parse_text_as(const char *name, const char *text, size_t len, LoadCtx *ctx, int json, ElbowError *err) {
     if (check_utf8(name, text, len, err)) return NULL;
-    struct fy_parser *fyp = parser_new();
+    struct fy_parser *fyp = parser_new(json);
     if (!fyp) {
         elbow_fail(err, ELBOW_EXIT_INTERNAL, "%s: cannot create YAML parser", name);
         return NULL;
@@ -454,6 +454,10 @@ static SNode *parse_text(const char *name, const char *text, size_t len, LoadCtx
     else elbow_fail(err, ELBOW_EXIT_SCENE, "%s: cannot read input", name);
     parser_free(fyp);
     return root;
+}
+
+static SNode *parse_text(const char *name, const char *text, size_t len, LoadCtx *ctx, ElbowError *err) {
+    return parse_text_as(name, text, len, ctx, 0, err);
 }
 
 SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err) {
@@ -842,6 +846,22 @@ SNode *stree_load(const char *path, ElbowError *err) {
     SNode *root = load_rec(ld, path, 0, err, NULL);
     for (int i = 0; i < ld->ctx.nfiles; i++) stree_free(ld->ctx.files[i].tree);
     free(ld);
+    return root;
+}
+
+SNode *stree_load_json(const char *path, ElbowError *err) {
+    LoadCtx *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+        return NULL;
+    }
+    size_t len = 0;
+    struct stat st;
+    SNode *root = NULL;
+    char *text = read_scene_file(path, NULL, ctx, &len, &st, err);
+    if (text) root = parse_text_as(path, text, len, ctx, 1, err);
+    free(text);
+    free(ctx);
     return root;
 }
 

@@ -40,6 +40,9 @@ typedef struct SNode {
  * each file is read and parsed once per call, however often it is included; text must be
  * UTF-8 without NUL bytes; the STREE_MAX_* limits above apply. */
 SNode *stree_load(const char *path, ElbowError *err);
+/* loads one JSON file (libfyaml in JSON mode; no include:, no merging), the same limits
+ * and positions as stree_load; NULL on error (code ELBOW_EXIT_SCENE) */
+SNode *stree_load_json(const char *path, ElbowError *err);
 /* parses YAML text (for tests and fuzzing); `name` labels positions */
 SNode *stree_load_string(const char *name, const char *text, size_t len, ElbowError *err);
 /* applies a `dotted.key.path=value` override; the value is parsed as YAML */
