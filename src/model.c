@@ -61,7 +61,6 @@ const char *const landmark_bones[] = {
     "humerus", "humerus", "humerus", "humerus", "humerus", "humerus",
     "ulna", "ulna", "ulna", "ulna", "ulna", "ulna",
     "radius", "radius", "radius", "radius", "radius", NULL};
-const char *const mesh_coordinates_names[MESH_COORDINATES_COUNT] = {"lps", "ras"};
 
 int model_landmark_index(const char *name) {
     for (int i = 0; landmark_names[i]; i++)

@@ -21,6 +21,7 @@ const char *const humeroulnar_names[HUMEROULNAR_COUNT] = {"ball_amotor", "hinge"
 const char *const load_profile_names[LOAD_PROFILE_COUNT] = {"constant", "step", "ramp", "table"};
 const char *const coordinate_names[COORDINATE_COUNT] = {"flexion", "pronation"};
 const char *const camera_view_names[CAMERA_VIEW_COUNT] = {"front", "side", "top", "follow", "custom"};
+const char *const mesh_coordinates_names[MESH_COORDINATES_COUNT] = {"lps", "ras"};
 
 #define DEG (ELBOW_PI / 180.0) /* deg -> rad, exactly as DEG2RAD */
 #define MV 0.001               /* mV -> V */
