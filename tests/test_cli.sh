@@ -154,5 +154,23 @@ err=$("$elbowsim" check tests/scenes/bare_model.yaml \
 if [ "$rc" = 0 ] && [[ "$err" == *"warning: "*"model.muscles.idle.path: every point is on body 'radius' (or welded to it)"* ]]; then
   ok "muscle on one rigid body: warned"
 else bad "muscle on one body: rc $rc: $err"; fi
+
+# register: the README's worked example end to end; an existing output is kept without --force;
+# bad arguments are usage errors
+reg="$root/my_elbow.yaml"
+out=$("$elbowsim" register scenes/elbow.yaml --bones examples/register/my_bones.yaml -o "$reg" 2>&1); rc=$?
+if [ "$rc" = 0 ] && [[ "$out" == *"humerus    RMS"* ]] && [[ "$out" == *"wrote $reg"* ]] && "$elbowsim" check "$reg" >/dev/null 2>&1 &&
+   "$elbowsim" moment-arms "$reg" --coordinate pronation --step 30 | grep -q '^5.0,-0.01'; then
+  ok "register: the worked example registers, checks and gives moment arms"
+else bad "register example: rc $rc: $out"; fi
+before=$(md5sum < "$reg")
+err=$("$elbowsim" register scenes/elbow.yaml --bones examples/register/my_bones.yaml -o "$reg" 2>&1); rc=$?
+if [ "$rc" = 7 ] && [[ "$err" == *"--force"* ]] && [ "$(md5sum < "$reg")" = "$before" ] && ! ls "$root" | grep -q 'my_elbow.yaml.'; then
+  ok "register: an existing scene is kept (exit 7) without --force"
+else bad "register overwrite: rc $rc: $err"; fi
+"$elbowsim" register scenes/elbow.yaml --bones examples/register/my_bones.yaml -o "$reg" --force >/dev/null 2>&1 && ok "register --force replaces it" || bad "register --force"
+"$elbowsim" register scenes/elbow.yaml -o "$reg" >/dev/null 2>&1; rc1=$?
+"$elbowsim" register scenes/elbow.yaml --bones examples/register/my_bones.yaml -o "$reg" --fit rigid >/dev/null 2>&1; rc2=$?
+[ "$rc1" = 2 ] && [ "$rc2" = 2 ] && ok "register: missing --bones, unknown --fit: exit 2" || bad "register usage: $rc1 $rc2"
 echo "$((n - fail))/$n passed"
 [ "$fail" -eq 0 ]
