@@ -367,6 +367,18 @@ static int test_register_similarity(void) {
     /* wrap radii scale by s, the forearm is drawn as before */
     ENSURE_NEAR(u->muscles[0].wraps[0].radius, s * t->muscles[0].wraps[0].radius, 1e-9);
     ENSURE_NEAR(u->elbow.mesh_pronation, t->elbow.mesh_pronation, 1e-9);
+    /* the arm sits in the world as the template's, scaled about the world origin (the template's
+     * reference frame is the world frame): gravity pulls the copy as it pulls the template */
+    const double *tc[3] = {t->elbow.trochlea, t->elbow.capitulum, t->elbow.druj};
+    const double *uc[3] = {u->elbow.trochlea, u->elbow.capitulum, u->elbow.druj};
+    for (int c = 0; c < 3; c++) {
+        double wu[3], wt[3];
+        m3_mulv(wu, u->elbow.humerus_rotation, uc[c]);
+        v3_add(wu, wu, u->elbow.humerus_translation);
+        m3_mulv(wt, t->elbow.humerus_rotation, tc[c]);
+        v3_add(wt, wt, t->elbow.humerus_translation);
+        for (int k = 0; k < 3; k++) ENSURE_NEAR(wu[k], s * wt[k], 1e-9);
+    }
     /* register refuses to overwrite without --force */
     FILE *devnull = fopen("/dev/null", "w");
     RegisterOptions o = {"scenes/elbow.yaml", bones, out, FIT_SIMILARITY, 0, 0.005, devnull};
