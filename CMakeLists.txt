@@ -16,6 +16,7 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
+pkg_check_modules(QHULL   REQUIRED IMPORTED_TARGET qhull_r) # convex hulls, reentrant Qhull (src/hull.c)
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -81,6 +82,8 @@ elbow_layer(elbow_core
   src/sim.c         # ElbowModel -> ODE state, staged step, coordinates, residuals
   src/reactions.c   # joint reaction forces from ODE joint feedback
   src/invdyn.c      # inverse dynamics through ODE, zero-lag low-pass, muscle capacity
+  src/model_check.c # misplacement checks, muscle-tendon lengths at a pose, tendon slack fitting
+  src/model_report.c # the model report: mass properties with their sources, anthropometry
 )
 target_link_libraries(elbow_core_obj PUBLIC PkgConfig::ODE m)
 
@@ -91,8 +94,9 @@ elbow_layer(elbow_io
   src/mesh.c        # assimp import and mesh topology checks
   src/model_meshes.c # model_finalize: load the meshes, then model_derive (core)
   src/output.c      # run folder, CSV, metadata
+  src/hull.c        # convex hull of a mesh (Qhull), for mass_from: convex_hull
 )
-target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG)
+target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::QHULL)
 
 # OSMesa only: never find_package(OpenGL); linking libGL/libOpenGL before OSMesa turns every
 # GL call into a silent no-op (render_create detects it: GL_RENDERER is NULL).
@@ -156,7 +160,7 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
-set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
+set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt qhull_r")
 if(ELBOW_WITH_RENDER)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()

@@ -211,7 +211,10 @@ double degroote_activation_step(const DeGrooteParams *p, double activation, doub
 static const SchemaKey degroote_keys[] = {
     DG_NUM("max_isometric_force", max_isometric_force, "N", 0, 1000, 0, 1e5, SCHEMA_LO_OPEN, "maximum isometric force F0"),
     DG_NUM("optimal_fiber_length", optimal_fiber_length, "m", 0, 0.1, 0, 2, SCHEMA_LO_OPEN, "optimal fibre length lopt"),
-    DG_NUM("tendon_slack_length", tendon_slack_length, "m", 0, 0.2, 0, 2, 0, "tendon slack length lts (rigid tendon)"),
+    {.name = "tendon_slack_length", .type = SCHEMA_NUMBER, .offset = offsetof(DeGrooteParams, tendon_slack_length),
+     .unit = "m", .def = {0.2}, .lo = 0, .hi = 2, .flags = SCHEMA_AUTO,
+     .set_offset = offsetof(DeGrooteParams, tendon_slack_auto),
+     .help = "tendon slack length lts (rigid tendon); auto: the fibre at optimal length at slack_pose_deg"},
     DG_NUM("pennation_deg", pennation_angle, "deg", 0.017453292519943295, 0, 0, 60, 0, "pennation angle at lopt"),
     DG_NUM("max_contraction_velocity", max_contraction_velocity, "optimal lengths/s", 0, 10, 0, 100, SCHEMA_LO_OPEN,
            "maximum fibre velocity vmax (v~ = 1)"),
@@ -262,6 +265,25 @@ static void dg_capacity(const void *params, double length_m, double speed_mps, d
     *passive = r.slack ? 0.0 : r.passive_force * r.cos_alpha;
 }
 
+static void dg_fiber_lengths(const void *params, double length_m, double *fiber_m, double *tendon_m, double *norm) {
+    const DeGrooteParams *p = params;
+    DeGrooteResult r = degroote_rigid(p, length_m, 0.0, 0.0);
+    *fiber_m = r.fiber_length;
+    *tendon_m = length_m - r.fiber_length * r.cos_alpha;
+    *norm = r.fiber_length_norm;
+}
+
+static int dg_slack_is_auto(const void *params) { return ((const DeGrooteParams *)params)->tendon_slack_auto; }
+
+/* fibre at lopt: its projection on the path is sqrt(lopt^2 - h^2) = lopt cos(alpha0) */
+static double dg_fit_slack(void *params, double length_m) {
+    DeGrooteParams *p = params;
+    double lts = length_m - p->optimal_fiber_length * cos(p->pennation_angle);
+    if (!(lts > 0.0)) return -1.0;
+    p->tendon_slack_length = lts;
+    return lts;
+}
+
 const MuscleLawClass muscle_law_degroote = {
     .name = "degroote",
     .section = "degroote",
@@ -275,4 +297,7 @@ const MuscleLawClass muscle_law_degroote = {
     .drive_for = muscle_law_drive_is_excitation,
     .capacity = dg_capacity,
     .max_force = dg_max_force,
+    .fiber_lengths = dg_fiber_lengths,
+    .slack_is_auto = dg_slack_is_auto,
+    .fit_slack = dg_fit_slack,
 };

@@ -13,6 +13,7 @@ typedef struct {
     double max_isometric_force;      /* F0, N */
     double optimal_fiber_length;     /* lopt, m */
     double tendon_slack_length;      /* lts, m */
+    int tendon_slack_auto;           /* 1: the scene said `auto`: lts is fitted (model_check.h) */
     double pennation_angle;          /* alpha0, pennation at lopt, rad */
     double max_contraction_velocity; /* vmax, optimal fibre lengths per second, 1/s */
     double passive_strain_at_one;    /* e0: fibre strain where fPE = 1, - */

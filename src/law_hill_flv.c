@@ -343,7 +343,10 @@ double hill_flv_activation_step(const HillFlvParams *p, double activation, doubl
 static const SchemaKey hill_flv_keys[] = {
     HF_NUM("max_isometric_force", max_isometric_force, "N", 0, 1000, 0, 1e5, SCHEMA_LO_OPEN, "maximum isometric force F0"),
     HF_NUM("optimal_fiber_length", optimal_fiber_length, "m", 0, 0.1, 0, 2, SCHEMA_LO_OPEN, "optimal fibre length lopt"),
-    HF_NUM("tendon_slack_length", tendon_slack_length, "m", 0, 0.2, 0, 2, 0, "tendon slack length lts"),
+    {.name = "tendon_slack_length", .type = SCHEMA_NUMBER, .offset = offsetof(HillFlvParams, tendon_slack_length),
+     .unit = "m", .def = {0.2}, .lo = 0, .hi = 2, .flags = SCHEMA_AUTO,
+     .set_offset = offsetof(HillFlvParams, tendon_slack_auto),
+     .help = "tendon slack length lts; auto: the fibre at optimal length at slack_pose_deg"},
     HF_NUM("pennation_deg", pennation_angle, "deg", 0.017453292519943295, 0, 0, 60, 0, "pennation angle at lopt"),
     HF_NUM("max_contraction_velocity", max_contraction_velocity, "optimal lengths/s", 0, 10, 0, 100, SCHEMA_LO_OPEN,
            "maximum shortening velocity vmax"),
@@ -392,6 +395,26 @@ static void hf_capacity(const void *params, double length_m, double speed_mps, d
     *passive = r.tendon_slack ? 0.0 : r.passive_force * r.cos_alpha;
 }
 
+static void hf_fiber_lengths(const void *params, double length_m, double *fiber_m, double *tendon_m, double *norm) {
+    const HillFlvParams *p = params;
+    HillFlvResult r = hill_flv_rigid(p, length_m, 0.0, 0.0);
+    *fiber_m = r.fiber_length;
+    *tendon_m = r.tendon_length;
+    *norm = r.fiber_length_norm;
+}
+
+static int hf_slack_is_auto(const void *params) { return ((const HillFlvParams *)params)->tendon_slack_auto; }
+
+/* fibre at lopt: its projection on the path is sqrt(lopt^2 - h^2) = lopt cos(alpha0) */
+static double hf_fit_slack(void *params, double length_m) {
+    HillFlvParams *p = params;
+    double h = hill_flv_height(p), lopt = p->optimal_fiber_length;
+    double lts = length_m - sqrt(fmax(lopt * lopt - h * h, 0.0));
+    if (!(lts > 0.0)) return -1.0;
+    p->tendon_slack_length = lts;
+    return lts;
+}
+
 const MuscleLawClass muscle_law_hill_flv = {
     .name = "hill-flv",
     .section = "hill_flv",
@@ -405,4 +428,7 @@ const MuscleLawClass muscle_law_hill_flv = {
     .drive_for = muscle_law_drive_is_excitation,
     .capacity = hf_capacity,
     .max_force = hf_max_force,
+    .fiber_lengths = hf_fiber_lengths,
+    .slack_is_auto = hf_slack_is_auto,
+    .fit_slack = hf_fit_slack,
 };

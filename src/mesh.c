@@ -833,7 +833,35 @@ static void radix_sort_u64(uint64_t *keys, uint64_t *tmp, size_t n) {
     free(count);
 }
 
-int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
+static int tri_key_cmp(const void *a, const void *b) {
+    const uint32_t *u = a, *v = b;
+    for (int k = 0; k < 3; k++)
+        if (u[k] != v[k]) return (u[k] > v[k]) - (u[k] < v[k]);
+    return 0;
+}
+
+/* connected components of the triangles through shared edges' vertices (union-find on
+ * vertices); returns the count of components that have triangles, -1 on out of memory */
+static long count_shells(const Mesh *m) {
+    uint32_t *parent = malloc((size_t)m->nvertices * sizeof *parent);
+    if (!parent) return -1;
+    for (int i = 0; i < m->nvertices; i++) parent[i] = (uint32_t)i;
+    for (int t = 0; t < m->ntriangles; t++)
+        for (int k = 1; k < 3; k++) {
+            uint32_t a = m->indices[3 * (size_t)t], b = m->indices[3 * (size_t)t + (size_t)k];
+            while (parent[a] != a) a = parent[a] = parent[parent[a]];
+            while (parent[b] != b) b = parent[b] = parent[parent[b]];
+            if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+        }
+    long n = 0;
+    for (int i = 0; i < m->nvertices; i++)
+        if (parent[i] == (uint32_t)i) n++; /* every vertex is referenced (mesh_load drops the rest) */
+    free(parent);
+    return n;
+}
+
+int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz) {
+    memset(d, 0, sizeof *d);
     if (err && errsz) err[0] = '\0';
     if (!m || !m->vertices || !m->indices || m->nvertices <= 0 || m->ntriangles <= 0)
         return seterr(err, errsz, "mesh is empty (no vertices or no triangles)");
@@ -845,7 +873,6 @@ int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
                           m->indices[k], m->nvertices);
 
     /* degenerate triangles: repeated index or (near-)zero area */
-    size_t ndegen = 0, first_degen = 0;
     for (size_t t = 0; t < nt; t++) {
         const uint32_t *f = &m->indices[3 * t];
         int bad = f[0] == f[1] || f[1] == f[2] || f[2] == f[0];
@@ -860,7 +887,7 @@ int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
             double l2 = fmax(v3_dot(e0, e0), fmax(v3_dot(e1, e1), v3_dot(e2, e2)));
             bad = !(v3_norm(n) > MESH_DEGENERATE_REL * l2);
         }
-        if (bad && ndegen++ == 0) first_degen = t;
+        if (bad && d->degenerate++ == 0) d->first_degenerate = t;
     }
 
     /* edges: key = (min << 33) | (max << 1) | (direction a > b) */
@@ -881,7 +908,6 @@ int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
     if (ne >= 4096) radix_sort_u64(keys, tmp, nk);
     else qsort(keys, nk, sizeof *keys, key_cmp);
     free(tmp);
-    size_t nboundary = 0, nwinding = 0, nnonmanifold = 0;
     for (size_t i = 0; i < nk;) {
         size_t j = i, fwd = 0, bwd = 0;
         while (j < nk && (keys[j] >> 1) == (keys[i] >> 1)) {
@@ -890,47 +916,81 @@ int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
             j++;
         }
         size_t uses = fwd + bwd;
-        if (uses == 1) nboundary++;
-        else if (uses > 2) nnonmanifold++;
-        else if (fwd != 1) nwinding++; /* two uses, same direction */
+        if (uses == 1) d->boundary_edges++;
+        else if (uses > 2) d->nonmanifold_edges++;
+        else if (fwd != 1) d->winding_edges++; /* two uses, same direction */
         i = j;
     }
     free(keys);
 
+    /* duplicated triangles (the same three vertices, in any order: a doubled shell) */
+    uint32_t *tri = malloc(ne * sizeof *tri);
+    if (!tri) return seterr(err, errsz, "mesh check: out of memory (%zu triangles)", nt);
+    for (size_t t = 0; t < nt; t++) {
+        uint32_t a = m->indices[3 * t], b = m->indices[3 * t + 1], c = m->indices[3 * t + 2], x;
+        if (a > b) x = a, a = b, b = x;
+        if (b > c) x = b, b = c, c = x;
+        if (a > b) x = a, a = b, b = x;
+        tri[3 * t] = a, tri[3 * t + 1] = b, tri[3 * t + 2] = c;
+    }
+    qsort(tri, nt, 3 * sizeof *tri, tri_key_cmp);
+    for (size_t t = 1; t < nt; t++)
+        if (!tri_key_cmp(&tri[3 * t], &tri[3 * (t - 1)])) d->duplicate_triangles++;
+    free(tri);
+    long shells = count_shells(m);
+    if (shells < 0) return seterr(err, errsz, "mesh check: out of memory (%d vertices)", m->nvertices);
+    d->shells = (size_t)shells;
+
     /* volume: only meaningful for a closed, consistently wound surface */
-    int closed = nboundary == 0 && nwinding == 0 && nnonmanifold == 0;
-    double vol = mesh_signed_volume(m);
+    d->closed = d->boundary_edges == 0 && d->winding_edges == 0 && d->nonmanifold_edges == 0;
+    d->signed_volume = mesh_signed_volume(m);
     double diag[3];
     v3_sub(diag, m->bbox_max, m->bbox_min);
-    double d = v3_norm(diag);
-    int zero_vol = closed && !(fabs(vol) > MESH_ZERO_VOLUME_REL * d * d * d);
-    int inverted = closed && !zero_vol && vol < 0.0;
+    double dd = v3_norm(diag);
+    d->zero_volume = d->closed && !(fabs(d->signed_volume) > MESH_ZERO_VOLUME_REL * dd * dd * dd);
+    d->inverted = d->closed && !d->zero_volume && d->signed_volume < 0.0;
+    return 0;
+}
 
-    if (closed && !ndegen && !zero_vol && !inverted) return 0;
+int mesh_defects_any(const MeshDefects *d) {
+    return !d->closed || d->duplicate_triangles || d->degenerate || d->zero_volume || d->inverted;
+}
 
+void mesh_defects_text(const MeshDefects *d, char *out, size_t outsz) {
     size_t len = 0;
-    char buf[512];
-    buf[0] = '\0';
+    if (outsz) out[0] = '\0';
 #define MESH_APPEND_(...)                                                                  \
     do {                                                                                   \
-        if (len < sizeof buf) {                                                            \
-            int w_ = snprintf(buf + len, sizeof buf - len, "%s", len ? "; " : "");         \
+        if (len < outsz) {                                                                 \
+            int w_ = snprintf(out + len, outsz - len, "%s", len ? "; " : "");              \
             if (w_ > 0) len += (size_t)w_;                                                 \
         }                                                                                  \
-        if (len < sizeof buf) {                                                            \
-            int w_ = snprintf(buf + len, sizeof buf - len, __VA_ARGS__);                   \
+        if (len < outsz) {                                                                 \
+            int w_ = snprintf(out + len, outsz - len, __VA_ARGS__);                        \
             if (w_ > 0) len += (size_t)w_;                                                 \
         }                                                                                  \
     } while (0)
-    if (nboundary) MESH_APPEND_("open: %zu boundary edge(s) used by only one triangle", nboundary);
-    if (nnonmanifold) MESH_APPEND_("non-manifold: %zu edge(s) shared by more than two triangles", nnonmanifold);
-    if (nwinding)
-        MESH_APPEND_("inconsistent winding: %zu edge(s) used twice in the same direction", nwinding);
-    if (ndegen)
-        MESH_APPEND_("degenerate: %zu zero-area triangle(s) (first: triangle %zu)", ndegen, first_degen);
-    if (zero_vol) MESH_APPEND_("zero volume (%.3g m^3)", vol);
-    if (inverted) MESH_APPEND_("inverted: normals point inward (signed volume %.6g m^3)", vol);
+    if (d->boundary_edges) MESH_APPEND_("open: %zu boundary edge(s) used by only one triangle", d->boundary_edges);
+    if (d->nonmanifold_edges)
+        MESH_APPEND_("non-manifold: %zu edge(s) shared by more than two triangles", d->nonmanifold_edges);
+    if (d->duplicate_triangles)
+        MESH_APPEND_("duplicated: %zu triangle(s) repeated on the same vertices (a doubled shell?)",
+                     d->duplicate_triangles);
+    if (d->winding_edges)
+        MESH_APPEND_("inconsistent winding: %zu edge(s) used twice in the same direction", d->winding_edges);
+    if (d->degenerate)
+        MESH_APPEND_("degenerate: %zu zero-area triangle(s) (first: triangle %zu)", d->degenerate, d->first_degenerate);
+    if (d->zero_volume) MESH_APPEND_("zero volume (%.3g m^3)", d->signed_volume);
+    if (d->inverted) MESH_APPEND_("inverted: normals point inward (signed volume %.6g m^3)", d->signed_volume);
 #undef MESH_APPEND_
+}
+
+int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
+    MeshDefects d;
+    if (mesh_defects(m, &d, err, errsz)) return 1;
+    if (!mesh_defects_any(&d)) return 0;
+    char buf[512];
+    mesh_defects_text(&d, buf, sizeof buf);
     return seterr(err, errsz, "mesh is not a valid closed solid (%d vertices, %d triangles): %s", m->nvertices,
                   m->ntriangles, buf);
 }

@@ -48,6 +48,29 @@ MeshPlacement mesh_placement_default(void);
  * assimp's message, no meshes/no triangles, bad placement). */
 int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char *err, size_t errsz);
 
+/* what is wrong with a mesh as a solid (mesh_defects); all zero (and closed = 1) for a valid
+ * closed solid. Counts are of edges and triangles after welding. */
+typedef struct {
+    size_t boundary_edges;      /* edges used by one triangle: holes ("open") */
+    size_t nonmanifold_edges;   /* edges used by more than two triangles */
+    size_t winding_edges;       /* edges used twice in the same direction */
+    size_t duplicate_triangles; /* triangles on the same three vertices as another (a doubled shell) */
+    size_t degenerate;          /* zero-area triangles */
+    size_t first_degenerate;    /* index of the first of them */
+    size_t shells;              /* connected pieces (not a defect: a hand may be several bones) */
+    int closed;                 /* every edge used by exactly two triangles in opposite directions */
+    int zero_volume, inverted;  /* closed but of ~0 or negative volume */
+    double signed_volume;       /* [m^3] divergence theorem (meaningful only when closed) */
+} MeshDefects;
+
+/* counts every defect of m (O(n log n)); 0, or non-zero with a message when the mesh is empty,
+ * has an index out of range, or memory runs out */
+int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz);
+/* nonzero when d makes the mesh unusable for mass properties (anything but shells) */
+int mesh_defects_any(const MeshDefects *d);
+/* "open: 29 boundary edge(s) ...; non-manifold: 3 edge(s) ..." ("" when none) */
+void mesh_defects_text(const MeshDefects *d, char *out, size_t outsz);
+
 /* Topology/geometry check of a closed solid: every edge shared by exactly two triangles in
  * opposite directions (boundary edges -> "open"; an edge used twice in the same direction ->
  * "inconsistent winding"; more than two uses -> "non-manifold"), no degenerate (zero-area)

@@ -56,7 +56,10 @@ int model_find_body(const ElbowModel *m, const char *name) {
 }
 
 void model_free(ElbowModel *m) {
-    for (int i = 0; i < ELBOW_MAX_BODIES; i++) mesh_free(&m->meshes[i]);
+    for (int i = 0; i < ELBOW_MAX_BODIES; i++) {
+        mesh_free(&m->meshes[i]);
+        mesh_free(&m->hulls[i]);
+    }
     for (int i = 0; i < m->nloads; i++) {
         free(m->loads[i].table);
         m->loads[i].table = NULL;
@@ -223,6 +226,7 @@ static int body_mass(ElbowModel *m, int i, ElbowError *err) {
     BodyDef *b = &m->bodies[i];
     char msg[1024] = "";
     MassProps *p = &m->own_mass[i];
+    const Mesh *mm = b->mass_from == MASS_MESH_HULL ? &m->hulls[i] : &m->meshes[i];
     switch (b->mass_source) {
     case MASS_EXPLICIT:
         p->mass = b->mass;
@@ -243,12 +247,12 @@ static int body_mass(ElbowModel *m, int i, ElbowError *err) {
         }
         return 0;
     case MASS_FROM_DENSITY:
-        if (massprops_from_mesh(&m->meshes[i], b->density, p, msg, sizeof msg))
+        if (massprops_from_mesh(mm, b->density, p, msg, sizeof msg))
             return elbow_fail(err, ELBOW_EXIT_MESH, "%s: body '%s' (mesh %s): %s", m->scene_path,
                               b->name, b->mesh_path, msg);
         return 0;
     case MASS_FROM_MESH_SCALED:
-        if (massprops_from_mesh_mass(&m->meshes[i], b->mass, p, msg, sizeof msg))
+        if (massprops_from_mesh_mass(mm, b->mass, p, msg, sizeof msg))
             return elbow_fail(err, ELBOW_EXIT_MESH, "%s: body '%s' (mesh %s): %s", m->scene_path,
                               b->name, b->mesh_path, msg);
         return 0;

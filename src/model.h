@@ -30,7 +30,7 @@
 #define ELBOW_MAX_BODIES 16
 #define ELBOW_MAX_LOADS 32
 #define ELBOW_MAX_PATH_POINTS 16
-#define ELBOW_MAX_WARNINGS 16
+#define ELBOW_MAX_WARNINGS 64
 
 typedef enum {
     MASS_FROM_DENSITY = 0, /* mesh volume x density (dMassSetTrimesh) */
@@ -38,11 +38,20 @@ typedef enum {
     MASS_EXPLICIT          /* mass, centre of mass and inertia given in the scene */
 } MassSource;
 
+/* which surface mesh-based mass properties integrate over */
+typedef enum {
+    MASS_MESH_SURFACE = 0, /* the mesh itself (must be a closed solid) */
+    MASS_MESH_HULL         /* its convex hull (Qhull): any mesh, the solid that encloses it */
+} MassMesh;
+#define MASS_MESH_COUNT 2
+extern const char *const mass_mesh_names[MASS_MESH_COUNT]; /* mesh, convex_hull */
+
 typedef struct {
     char name[ELBOW_NAME_MAX];        /* unique body name */
     char mesh_path[ELBOW_PATH_MAX];   /* resolved mesh file path ("" = no mesh) */
     MeshPlacement placement;          /* mesh file units and pose -> reference frame */
     MassSource mass_source;           /* where the mass properties come from */
+    MassMesh mass_from;               /* mesh-based mass: the mesh or its convex hull */
     double density;                   /* [kg/m^3]   MASS_FROM_DENSITY */
     double mass;                      /* [kg]       MASS_FROM_MESH_SCALED and MASS_EXPLICIT */
     double com[3];                    /* [m]        MASS_EXPLICIT: reference frame */
@@ -141,6 +150,8 @@ typedef struct MuscleDef {
                                       excitation 0 [mV] */
     double neuron_full_mV;         /* ... and of excitation 1 [mV]; linear in between, clamped */
     double color[3];               /* render colour when relaxed (activation colours override) */
+    double slack_pose[2];          /* [rad] flexion, pronation at which tendon_slack_length: auto
+                                      puts the fibre at its optimal length */
 } MuscleDef;
 
 typedef struct {
@@ -217,6 +228,16 @@ const char *model_camera_problem(const RenderDef *r, const char **key);
 /* index of `name` in names[0..n), or -1 */
 int model_enum_index(const char *const *names, int n, const char *name);
 
+/* thresholds of the misplacement and plausibility checks (model_check.h, model_report.h);
+ * each is a warning, never an error */
+typedef struct {
+    double body_mass;          /* [kg] the subject's body mass, for the segment-mass check */
+    double point_to_bone;      /* [m] a muscle point farther than this from its bone's surface */
+    double wrap_to_bone;       /* [m] a wrap surface farther than this from its bone's surface */
+    double joint_to_bone;      /* [m] a joint centre farther than this from a bone it joins */
+    double pronation_tolerance; /* [rad] measured vs declared mesh_pronation_deg */
+} CheckDef;
+
 typedef struct ElbowModel {
     char scene_path[ELBOW_PATH_MAX]; /* the scene file given by the user */
     int nbodies;
@@ -234,8 +255,12 @@ typedef struct ElbowModel {
     NeuronDef *neurons;                /* [nneurons], owned */
     int nstimuli;
     StimulusDef *stimuli;              /* [nstimuli], owned */
+    CheckDef checks;                   /* model.body_mass_kg and model.checks */
     /* derived by model_finalize() / model_derive() (not in the scene file) */
-    Mesh meshes[ELBOW_MAX_BODIES];     /* loaded meshes, reference frame */
+    Mesh meshes[ELBOW_MAX_BODIES];     /* loaded meshes, reference frame (drawn; may be open) */
+    MeshDefects mesh_defects[ELBOW_MAX_BODIES]; /* what each mesh lacks as a closed solid */
+    Mesh hulls[ELBOW_MAX_BODIES];      /* convex hull of a mass_from: convex_hull body's mesh, the
+                                          surface its mass comes from (empty otherwise) */
     MassProps mass[ELBOW_MAX_BODIES];  /* per body incl. welded children (0 for welded ones) */
     MassProps own_mass[ELBOW_MAX_BODIES]; /* per body alone */
     double flexion_axis[3];            /* unit T->C, reference frame */

@@ -56,6 +56,17 @@ typedef struct MuscleLawClass {
     void (*capacity)(const void *params, double length_m, double speed_mps, double *active_N, double *passive_N);
     /* the force [N] that draws a muscle at full width (render: muscle_width_by_force) */
     double (*max_force)(const void *params);
+    /* OPTIONAL, for laws with a fibre and a tendon slack length (NULL for the others, e.g.
+     * linear-hill; `elbowsim lengths` then prints the path length only): */
+    /* the fibre and tendon lengths [m] at path length [m] as the law's step sees them (rigid
+     * tendon), and the fibre length over the optimal fibre length */
+    void (*fiber_lengths)(const void *params, double length_m, double *fiber_m, double *tendon_m, double *fiber_norm);
+    /* nonzero when the scene gave tendon_slack_length: auto */
+    int (*slack_is_auto)(const void *params);
+    /* sets the tendon slack length so that the fibre is at its optimal length at path length [m]
+     * (passive fibre, tendon at slack length: lts = L - lopt cos(alpha0)) and returns it [m];
+     * negative (params unchanged) when the path is shorter than the fibre's projection */
+    double (*fit_slack)(void *params, double length_m);
 } MuscleLawClass;
 
 /* drive_for of the laws driven by excitation: the excitation is the drive */

@@ -251,6 +251,11 @@ static int scene_cross_checks(Walk *w, ElbowModel *m, const SchemaSection *s, co
         }
         if (b->mass_source != MASS_EXPLICIT && !b->mesh_path[0])
             return fail_at(w, n, "", "mass from %s needs a mesh: add mesh: <file>", has_mass ? "mass alone" : "density");
+        SNode *mf = stree_get(n, "mass_from");
+        if (mf && b->mass_source == MASS_EXPLICIT && b->mass_from != MASS_MESH_SURFACE)
+            return fail_at(w, mf, "mass_from",
+                           "mass, com and inertia are given, so no mass comes from the mesh; mass_from: %s applies "
+                           "to density or mass alone", mass_mesh_names[b->mass_from]);
         return 0;
     }
     if (s == &scene_model_schema) { /* after the bodies: weld chains end in an unwelded body */
@@ -899,6 +904,7 @@ static int write_omit(void *ctx, const SchemaSection *s, const SchemaKey *k, con
         if (!strcmp(n, "density")) return b->mass_source != MASS_FROM_DENSITY;
         if (!strcmp(n, "mass")) return b->mass_source == MASS_FROM_DENSITY;
         if (!strcmp(n, "com") || !strcmp(n, "inertia")) return b->mass_source != MASS_EXPLICIT;
+        if (!strcmp(n, "mass_from")) return b->mass_source == MASS_EXPLICIT;
         return 0;
     }
     if (s == &scene_muscle_schema) {

@@ -21,6 +21,7 @@ const char *const humeroulnar_names[HUMEROULNAR_COUNT] = {"ball_amotor", "hinge"
 const char *const load_profile_names[LOAD_PROFILE_COUNT] = {"constant", "step", "ramp", "table"};
 const char *const coordinate_names[COORDINATE_COUNT] = {"flexion", "pronation"};
 const char *const camera_view_names[CAMERA_VIEW_COUNT] = {"front", "side", "top", "follow", "custom"};
+const char *const mass_mesh_names[MASS_MESH_COUNT] = {"mesh", "convex_hull"};
 
 #define DEG (ELBOW_PI / 180.0) /* deg -> rad, exactly as DEG2RAD */
 #define MV 0.001               /* mV -> V */
@@ -85,6 +86,8 @@ static const SchemaKey body_keys[] = {
     NUM(BodyDef, "density", density, "kg/m^3", 1, 0, 0, 30000, LO | OPT, "mass properties from the closed mesh (not with mass)"),
     NUM(BodyDef, "mass", mass, "kg", 1, 0, 0, 1000, LO | OPT, "alone: the mesh's shape scaled to this mass; with com + inertia: explicit"),
     VEC(BodyDef, "com", com, 3, "m", 1, -100, 100, OPT, "centre of mass (reference frame), with mass and inertia", 0),
+    ENUM(BodyDef, "mass_from", mass_from, mass_mesh_names, MASS_MESH_COUNT, MASS_MESH_SURFACE, 0,
+         "mass from density or mass alone: the mesh (a closed solid) or its convex hull (any mesh)"),
     VEC(BodyDef, "inertia", inertia, 6, "kg m^2", 1, -1e3, 1e3, OPT, "Ixx Iyy Izz Ixy Ixz Iyz about the COM (tensor entries, Ixy = -sum m x y)", 0),
     REF(BodyDef, "weld_to", weld_to, "body", 0, "rigidly part of another body (the hand on the radius)"),
     VEC(BodyDef, "color", color, 3, "", 1, 0, 1, 0, "render colour (bone)", 0.89, 0.85, 0.76),
@@ -163,11 +166,22 @@ static const SchemaKey muscle_keys[] = {
     CUSTOM("wrap", "", SCHEMA_CUSTOM, 0, 0, SCHEMA_LIST, &scene_wrap_schema, NULL, "up to 2", "wrapping cylinders and spheres"),
     MUSCLE_LAW_LIST(LAW_SECTION_KEY_)
     VEC(MuscleDef, "color", color, 3, "", 1, 0, 1, DEF, "render colour when relaxed", 0.7, 0.2, 0.2),
+    VEC(MuscleDef, "slack_pose_deg", slack_pose, 2, "deg", DEG, -180, 180, DEF,
+        "[flexion, pronation] where tendon_slack_length: auto puts the fibre at its optimal length", 90, 0),
 };
 SECTION(scene_muscle_schema, "model.muscles.*name*", muscle_keys,
         "a musculotendon actuator; model.muscle_defaults (law, each law's parameter block, color) gives every muscle's starting values");
 
 /* ------------------------------------------------------------------ model --- */
+
+static const SchemaKey checks_keys[] = {
+    NUM(CheckDef, "point_to_bone_mm", point_to_bone, "mm", 0.001, 5, 0, 1000, LO, "warn when a muscle point is farther from its bone's surface"),
+    NUM(CheckDef, "wrap_to_bone_mm", wrap_to_bone, "mm", 0.001, 5, 0, 1000, LO, "warn when a wrap surface is farther from its bone's surface"),
+    NUM(CheckDef, "joint_to_bone_mm", joint_to_bone, "mm", 0.001, 15, 0, 1000, LO, "warn when a joint centre is farther from a bone it joins"),
+    NUM(CheckDef, "pronation_tolerance_deg", pronation_tolerance, "deg", DEG, 45, 0, 180, LO, "warn when the meshes' measured pronation differs more from mesh_pronation_deg"),
+};
+static const SchemaSection checks_schema = {"model.checks", checks_keys, N_(checks_keys),
+                                            "misplacement warnings (check and run start), in the reference pose"};
 
 static const SchemaKey model_keys[] = {
     CUSTOM("bodies", "", SCHEMA_CUSTOM, 0, 0, REQ | SCHEMA_NAMED, &scene_body_schema, NULL, NULL, "the bones"),
@@ -175,6 +189,9 @@ static const SchemaKey model_keys[] = {
     CUSTOM("neurons", "", SCHEMA_CUSTOM, 0, 0, SCHEMA_NAMED, &scene_neuron_schema, NULL, NULL, "motor neurons"),
     CUSTOM("muscle_defaults", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "the law's defaults", "law, the laws' blocks, color", "starting values for every muscle (keys as in a muscle)"),
     CUSTOM("muscles", "", SCHEMA_CUSTOM, 0, 0, SCHEMA_NAMED, &scene_muscle_schema, NULL, NULL, "muscles"),
+    NUM(ElbowModel, "body_mass_kg", checks.body_mass, "kg", 1, 75, 0, 500, LO,
+        "the subject's body mass: segment masses are checked against de Leva 1996 fractions of it"),
+    SEC(ElbowModel, "checks", offsetof(ElbowModel, checks), &checks_schema, 0, "misplacement warnings"),
 };
 SECTION(scene_model_schema, "model", model_keys, "the arm: bodies, mechanism, neurons, muscles (constant during a run)");
 
@@ -323,6 +340,7 @@ void model_init(ElbowModel *m) {
     memset(m, 0, sizeof *m);
     for (int i = 0; i < ELBOW_MAX_BODIES; i++) schema_defaults(&scene_body_schema, &m->bodies[i]);
     schema_defaults(&scene_elbow_schema, &m->elbow);
+    schema_defaults(&scene_model_schema, m); /* body_mass_kg, checks */
     m3_identity(m->elbow.humerus_rotation); /* humerus_rotation_deg [0, 0, 0] */
     schema_defaults(&scene_experiment_schema, &m->experiment);
     schema_defaults(&scene_output_schema, &m->output);

@@ -91,6 +91,14 @@ void schema_range_text(const SchemaKey *k, char *out, size_t n) {
         snprintf(out, n, "a finite number%s%s", unit[0] ? " in " : "", unit);
         return;
     }
+    if (k->flags & SCHEMA_AUTO) {
+        SchemaKey plain = *k;
+        plain.flags &= ~SCHEMA_AUTO;
+        char r[160];
+        schema_range_text(&plain, r, sizeof r);
+        snprintf(out, n, "%s, or auto", r);
+        return;
+    }
     char lo[32], hi[32];
     snprintf(lo, sizeof lo, "%g", k->lo);
     snprintf(hi, sizeof hi, "%g", k->hi);
@@ -132,7 +140,7 @@ void schema_defaults(const SchemaSection *s, void *obj) {
         case SCHEMA_SECTION: schema_defaults(k->sub, f); break;
         case SCHEMA_CUSTOM: break;
         }
-        if (k->flags & SCHEMA_SET_FLAG) *(int *)((char *)obj + k->set_offset) = 0;
+        if (k->flags & (SCHEMA_SET_FLAG | SCHEMA_AUTO)) *(int *)((char *)obj + k->set_offset) = 0;
     }
 }
 

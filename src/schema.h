@@ -41,6 +41,9 @@ typedef enum {
 #define SCHEMA_LIST 0x80u      /* SCHEMA_CUSTOM: a list of `sub` objects (docs) */
 #define SCHEMA_IN_DEFAULTS 0x100u /* also allowed in model.muscle_defaults */
 #define SCHEMA_DOC_ONLY 0x200u /* documented, but consumed before the schema walk (include) */
+#define SCHEMA_AUTO 0x400u     /* SCHEMA_NUMBER: also takes the word `auto`, which stores 1 in the int
+                                  at set_offset and leaves the number for the model to fill (a
+                                  number stores 0 there); the writer writes the number */
 
 struct SchemaSection;
 

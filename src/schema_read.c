@@ -240,6 +240,11 @@ int schema_read(SchemaWalk *w, const SchemaSection *s, const SNode *map, void *o
                 return schema_fail_at(w, map, k->name, "missing required key (a %s name)", k->unit);
             return schema_fail_at(w, map, k->name, "missing required key: %s", k->help);
         }
+        if (k->flags & SCHEMA_AUTO) {
+            int is_auto = n->kind == SN_SCALAR && !n->quoted && !strcmp(n->text, "auto");
+            *(int *)((char *)obj + k->set_offset) = is_auto;
+            if (is_auto) continue;
+        }
         w->only_flag = 0; /* the filter applies to the top level only */
         int rc = schema_read_value(w, k, n, FIELD(obj, k));
         w->only_flag = only;
