@@ -7,6 +7,7 @@
 
 #include "errors.h"
 #include "interrupt.h"
+#include "model_report.h"
 #include "output.h"
 #include "plot.h"
 #include "run.h"
@@ -20,6 +21,7 @@ static void usage(FILE *f) {
             "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--allow-large]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
+            "       elbowsim lengths <scene.yaml> [--pose flexion=DEG|FROM:TO:STEP,pronation=...] [--set ...]\n"
             "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
@@ -27,7 +29,9 @@ static void usage(FILE *f) {
             "       elbowsim --version | --help\n"
             "\n"
             "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
-            "  check   validate the scene and its meshes without simulating\n"
+            "  check   validate the scene and its meshes without simulating; prints the model report\n"
+            "          (each body's mass, COM, principal inertia, volume, bounding box, unit guess, sources)\n"
+            "  lengths each muscle's path, fibre and tendon lengths at the poses (default: the initial pose)\n"
             "  --set   override one scene value, e.g. --set experiment.duration=2\n"
             "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
             "  --force replace an existing run folder of the same name\n"
@@ -192,7 +196,7 @@ static int real_main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
+    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms") && strcmp(cmd, "lengths")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);
         return ELBOW_EXIT_USAGE;
@@ -201,6 +205,7 @@ static int real_main(int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
+    const char *pose = NULL;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
@@ -229,6 +234,8 @@ static int real_main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--pose") && i + 1 < argc && !strcmp(cmd, "lengths")) {
+            pose = argv[++i];
         } else if (!strcmp(a, "--no-plots")) {
             plots = 0;
         } else if (!strcmp(a, "--frames")) {
@@ -268,6 +275,18 @@ static int real_main(int argc, char **argv) {
         free(m);
         return rc;
     }
+    if (!strcmp(cmd, "lengths")) {
+        ElbowModel *m = calloc(1, sizeof *m);
+        if (!m) return ELBOW_EXIT_INTERNAL;
+        RunPoseRange range[2];
+        int rc = run_load_model(scene, overrides, noverrides, m, &err);
+        if (!rc) rc = run_parse_pose(pose ? pose : "", m, range, &err);
+        if (!rc) rc = run_lengths_table(m, range, stdout, &err);
+        if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+        model_free(m);
+        free(m);
+        return rc;
+    }
     if (!strcmp(cmd, "check")) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
@@ -277,6 +296,8 @@ static int real_main(int argc, char **argv) {
         else {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
             printf("elbowsim: %s is valid: %d bodies, %d loads\n", scene, m->nbodies, m->nloads);
+            printf("model_report:    # elbowsim check: mass properties with their sources\n");
+            model_report_write(stdout, m, 2);
         }
         model_free(m);
         free(m);

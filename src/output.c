@@ -1,6 +1,7 @@
 /* Run folders, the CSV time series and the run metadata (see output.h for the guarantees). */
 #define _GNU_SOURCE /* renameat2 (RENAME_NOREPLACE) */
 #include "output.h"
+#include "model_report.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -577,6 +578,23 @@ int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", path, strerror(e ? e : EIO));
     }
+    /* the model report: each body's mass properties with their sources (model_report.h) */
+    snprintf(path, sizeof path, "%s/model_report.yaml", o->folder.tmp_dir);
+    f = output_fopen_new(path);
+    if (!f) {
+        e = errno;
+        output_abort(o);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
+    }
+    fputs("# elbowsim model report: mass, COM, principal inertia, volume, bounding box and unit guess of every\n"
+          "# body, each with its source (explicit, mesh, hull); segment masses against de Leva 1996\n",
+          f);
+    bad = model_report_write(f, m, 0);
+    e = errno;
+    if (output_fclose_checked(f, path, err) || bad) {
+        output_abort(o);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", path, strerror(e ? e : EIO));
+    }
     snprintf(o->csv_path, sizeof o->csv_path, "%s/timeseries.csv", o->folder.tmp_dir);
     o->csv = output_fopen_new(o->csv_path);
     if (!o->csv) {
@@ -652,7 +670,20 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
             else fputs("null}\n", f);
         }
     }
-    fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
+    /* the model report's summary (the whole of it: model_report.yaml) */
+    fputs("model:\n  bodies:\n", f);
+    for (int i = 0; i < m->nbodies; i++) {
+        BodyReport br;
+        model_report_body(m, i, &br);
+        fprintf(f, "    %s: {mass_kg: %.6g, mass_source: %s, inertia_source: %s}\n", m->bodies[i].name, br.mass,
+                report_source_names[br.mass_source], report_source_names[br.inertia_source]);
+    }
+    SegmentReport seg[3];
+    int nseg = model_report_segments(m, seg);
+    fprintf(f, "  segments:    # mass / de Leva 1996 expectation for body_mass_kg %.6g\n", m->checks.body_mass);
+    for (int k = 0; k < nseg; k++) fprintf(f, "    %s: {mass_kg: %.6g, ratio: %.3g}\n", seg[k].name, seg[k].mass, seg[k].ratio);
+    fprintf(f, "  warnings: %d\n", m->nwarnings);
+    fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n  model_report: model_report.yaml\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {
         free(body);

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "model_check.h"
 #include "model_meshes.h"
 #include "interrupt.h"
 #include "kinematics.h"
@@ -149,6 +150,104 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
     return 0;
 }
 
+/* one coordinate's "a" or "a:b:s" (degrees) */
+static int parse_range(const char *s, size_t n, RunPoseRange *r) {
+    char buf[128];
+    if (n == 0 || n >= sizeof buf) return 1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    double a, b, st;
+    char *end;
+    a = strtod(buf, &end);
+    if (end == buf || !isfinite(a)) return 1;
+    if (*end == '\0') {
+        r->lo = r->hi = DEG2RAD(a);
+        r->step = 0;
+        return 0;
+    }
+    char *p = end;
+    if (*p != ':') return 1;
+    b = strtod(p + 1, &end);
+    if (end == p + 1 || *end != ':' || !isfinite(b)) return 1;
+    p = end;
+    st = strtod(p + 1, &end);
+    if (end == p + 1 || *end || !(st > 0) || !(b >= a) || (b - a) / st > 10000) return 1;
+    r->lo = DEG2RAD(a);
+    r->hi = DEG2RAD(b);
+    r->step = DEG2RAD(st);
+    return 0;
+}
+
+int run_parse_pose(const char *text, const ElbowModel *m, RunPoseRange range[2], ElbowError *err) {
+    range[0] = (RunPoseRange){m->experiment.initial_flexion, m->experiment.initial_flexion, 0};
+    range[1] = (RunPoseRange){m->experiment.initial_pronation, m->experiment.initial_pronation, 0};
+    int seen[2] = {0, 0};
+    const char *p = text;
+    while (*p) {
+        const char *comma = strchr(p, ',');
+        size_t n = comma ? (size_t)(comma - p) : strlen(p);
+        const char *eq = memchr(p, '=', n);
+        int c = -1;
+        if (eq)
+            for (int k = 0; k < COORDINATE_COUNT; k++)
+                if ((size_t)(eq - p) == strlen(coordinate_names[k]) && !strncmp(p, coordinate_names[k], (size_t)(eq - p)))
+                    c = k;
+        if (c < 0 || seen[c] || parse_range(eq + 1, n - (size_t)(eq + 1 - p), &range[c]))
+            return elbow_fail(err, ELBOW_EXIT_USAGE,
+                              "--pose takes flexion=DEG,pronation=DEG, each a value or a range FROM:TO:STEP (e.g. "
+                              "flexion=0:150:15,pronation=0), not '%.200s'",
+                              text);
+        seen[c] = 1;
+        p += n + (comma ? 1 : 0);
+        if (comma && !*p) return elbow_fail(err, ELBOW_EXIT_USAGE, "--pose: nothing after the last ',' in '%.200s'", text);
+    }
+    return 0;
+}
+
+/* number of values of a range (the same accumulation the loops use) */
+static long range_count(const RunPoseRange *r) {
+    if (r->step <= 0) return 1;
+    return (long)floor((r->hi - r->lo) / r->step + 1e-9) + 1;
+}
+
+int run_lengths_table(const ElbowModel *m, const RunPoseRange range[2], FILE *f, ElbowError *err) {
+    MuscleLengths *l = calloc((size_t)m->nmuscles + 1, sizeof *l);
+    if (!l) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+    fprintf(f, "# muscle-tendon lengths of %s: path, fibre and tendon lengths [m] (rigid tendon), fibre / optimal "
+               "fibre length [-], passive force along the path [N]; laws without a fibre (linear-hill): path only\n",
+            m->scene_path);
+    fputs("flexion_deg,pronation_deg,muscle,law,path_length_m,fiber_length_m,tendon_length_m,fiber_length_norm,"
+          "passive_force_N\n",
+          f);
+    long nf = range_count(&range[0]), np = range_count(&range[1]);
+    int rc = 0;
+    for (long a = 0; a < nf && !rc; a++) {
+        double qf = range[0].lo + (double)a * range[0].step;
+        for (long b = 0; b < np && !rc; b++) {
+            double qp = range[1].lo + (double)b * range[1].step;
+            if ((rc = check_muscle_lengths(m, qf, qp, l, err))) break;
+            for (int i = 0; i < m->nmuscles; i++) {
+                fprintf(f, "%.6g,%.6g,%s,%s,%.6f", RAD2DEG(qf), RAD2DEG(qp), m->muscles[i].name,
+                        muscle_law_names[m->muscles[i].law], l[i].path_length);
+                if (l[i].has_fiber)
+                    fprintf(f, ",%.6f,%.6f,%.5f,%.6g\n", l[i].fiber_length, l[i].tendon_length, l[i].fiber_length_norm,
+                            l[i].passive_force);
+                else
+                    fputs(",,,,\n", f);
+            }
+            if (ferror(f)) break;
+        }
+    }
+    free(l);
+    if (rc) return rc;
+    errno = 0;
+    if (fflush(f) != 0 || ferror(f)) {
+        int e = errno ? errno : EIO;
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "writing the lengths table to %s failed: %s",
+                          f == stdout ? "standard output" : "its file", strerror(e));
+    }
+    return 0;
+}
 
 /* a sweep: one run per value (key=value appended to the overrides) into
  * <root>/<name>/<leaf>_<value>/, then <root>/<name>/sweep.csv with the settled state of each

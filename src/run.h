@@ -65,4 +65,18 @@ long run_moment_arms(const ElbowModel *m, int coordinate, double step_deg, doubl
  * held at its initial value) as CSV */
 int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err);
 
+/* the values a coordinate takes in `elbowsim lengths`: lo, lo + step, ... up to hi [rad];
+ * step 0: lo alone */
+typedef struct {
+    double lo, hi, step;
+} RunPoseRange;
+/* parses --pose "flexion=90,pronation=0", "flexion=0:150:15" (a range, degrees) or either
+ * coordinate alone (the other at its initial value, as m sets it) into range[2]; 0, or
+ * ELBOW_EXIT_USAGE with err */
+int run_parse_pose(const char *text, const ElbowModel *m, RunPoseRange range[2], ElbowError *err);
+/* prints each muscle's path, fibre and tendon lengths [m], fibre / optimal length and passive
+ * force [N] at every pose of the ranges (flexion outer, pronation inner) as CSV, one row per
+ * muscle and pose; a law without a fibre (linear-hill) leaves those columns empty */
+int run_lengths_table(const ElbowModel *m, const RunPoseRange range[2], FILE *f, ElbowError *err);
+
 #endif
