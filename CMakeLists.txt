@@ -229,6 +229,7 @@ if(ELBOW_BUILD_TESTS)
              ${ELBOW_WITH_RENDER} ${ELBOW_WITH_PLOT} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endif()
   elbow_add_test(test_scene)
+  elbow_add_test(test_model_check) # imperfect meshes, hulls, model report, misplacement warnings, lengths
   # a change detector, not a physics test: every shipped scene's CSV bytes against
   # tests/golden/trajectories.sha256 (regenerate with --update when a change is intended)
   add_test(NAME test_golden_change_detector COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_golden.sh $<TARGET_FILE:elbowsim>)

@@ -277,7 +277,7 @@ typedef struct ElbowModel {
     /* (body centres of mass: mass[root].com; a linear-hill muscle's rest length defaults to its
      * initial path length in the law's init, muscle_law_class.h, which gets that length) */
     int nwarnings;                     /* implausible but legal input, printed by the CLI */
-    char warnings[ELBOW_MAX_WARNINGS][256];
+    char warnings[ELBOW_MAX_WARNINGS][512];
 } ElbowModel;
 
 /* an empty model with every scene key at its schema default (src/scene_schema.c) */
