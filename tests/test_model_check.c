@@ -397,7 +397,7 @@ static int test_open_meshes_accepted_or_refused_all_at_once(void) {
     model_report_body(m, 2, &br);
     ENSURE(br.mass_source == REPORT_EXPLICIT && br.com_source == REPORT_HULL);
     /* a duplicated radius's hull is the tube itself: its COM sits on the tube's axis */
-    ENSURE_NEAR(br.com[1], -0.115, 1e-9);
+    ENSURE_NEAR(br.com[1], -0.115, 1e-7); /* float vertices */
     model_free(m);
     free(m);
     return 0;
