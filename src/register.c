@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include "model.h"
+#include "muscle_law.h"
 #include "scene.h"
+#include "schema.h"
 #include "stree.h"
 #include "vec3.h"
 
@@ -95,6 +97,37 @@ static void pronation_frame(const double T[3], const double C[3], const double U
     v3_normalize(f);
     v3_madd(r0, f, u, -v3_dot(f, u));
     v3_normalize(r0);
+}
+
+/* the straight path through a muscle's unconditional points as drawn (the reference pose) [m] */
+static double drawn_length(const MuscleDef *md) {
+    double len = 0;
+    const double *prev = NULL;
+    for (int k = 0; k < md->npoints; k++) {
+        if (md->points[k].conditional) continue;
+        if (prev) len += v3_dist(prev, md->points[k].point);
+        prev = md->points[k].point;
+    }
+    return len;
+}
+
+/* every length [m] of every law block of a muscle (optimal fibre and tendon slack lengths,
+ * linear-hill's rest length and width) times k, as OpenSim's Scale tool scales them by the
+ * change of the musculotendon length; 0 (= automatic) and `auto` stay as they are */
+#define LAW_SECTION_(E, n, f, P, S, c) &f##_params_schema,
+static void scale_law_lengths(MuscleDef *md, double k) {
+    static const SchemaSection *const sections[MUSCLE_LAW_COUNT] = {MUSCLE_LAW_LIST(LAW_SECTION_)};
+    for (int law = 0; law < MUSCLE_LAW_COUNT; law++) {
+        char *params = model_law_params_mut(md, law);
+        if (!params) continue;
+        for (int i = 0; i < sections[law]->nkeys; i++) {
+            const SchemaKey *key = &sections[law]->keys[i];
+            if (key->type != SCHEMA_NUMBER || strcmp(key->unit, "m")) continue;
+            if ((key->flags & SCHEMA_AUTO) && *(const int *)(params + key->set_offset)) continue;
+            double *v = (double *)(params + key->offset);
+            if (*v != 0) *v *= k;
+        }
+    }
 }
 
 static const LandmarkDef *find_landmark(const BodyDef *b, const char *name) {
@@ -401,8 +434,11 @@ int register_scene(const RegisterOptions *o, ElbowError *err) {
     /* muscles, wraps, loads */
     for (int mi = 0; mi < t->nmuscles; mi++) {
         MuscleDef *md = &t->muscles[mi];
+        double before = drawn_length(md);
         for (int k = 0; k < md->npoints; k++) map_point(fits, md->points[k].body, md->points[k].point);
         for (int k = 0; k < md->nwraps; k++) map_wrap(&fits[fits[md->wraps[k].body].from].fit, &md->wraps[k]);
+        double after = drawn_length(md);
+        if (before > 0 && after > 0) scale_law_lengths(md, after / before);
     }
     for (int li = 0; li < t->nloads; li++) map_point(fits, t->loads[li].body, t->loads[li].point);
 

@@ -21,7 +21,10 @@
  *     mesh, placed by the similarity part of its root's fit;
  *   - mass properties: the bones file's when given; otherwise the template's mass, its centre
  *     of mass mapped, its inertia rotated by the similarity fit's rotation and scaled by s^2.
- * Muscle-law lengths (rest, optimal fibre, tendon slack) are kept as the template gives them. */
+ * Muscle-law lengths (optimal fibre and tendon slack lengths, linear-hill's rest length and
+ * width; not those left automatic) are scaled by the change of the muscle's straight path
+ * through its points as drawn, as OpenSim's Scale tool scales them by the change of the
+ * musculotendon length. */
 #ifndef ELBOW_REGISTER_H
 #define ELBOW_REGISTER_H
 

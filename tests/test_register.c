@@ -379,6 +379,25 @@ static int test_register_similarity(void) {
         v3_add(wt, wt, t->elbow.humerus_translation);
         for (int k = 0; k < 3; k++) ENSURE_NEAR(wu[k], s * wt[k], 1e-9);
     }
+    /* a template with Hill-type muscles: fibre and tendon lengths scale with the paths */
+    {
+        ElbowModel *th = calloc(1, sizeof *th), *uh = calloc(1, sizeof *uh);
+        ENSURE(th && uh && load("scenes/elbow_hill.yaml", th) == 0);
+        FILE *devnull = fopen("/dev/null", "w");
+        RegisterOptions oh = {"scenes/elbow_hill.yaml", bones, out, FIT_SIMILARITY, 1, 0.005, devnull};
+        ElbowError eh = {0, ""};
+        ENSURE(register_scene(&oh, &eh) == 0);
+        fclose(devnull);
+        ENSURE(load(out, uh) == 0);
+        for (int i = 0; i < th->nmuscles; i++) {
+            ENSURE(th->muscles[i].law == MUSCLE_HILL_FLV && uh->muscles[i].law == MUSCLE_HILL_FLV);
+            ENSURE_NEAR(uh->muscles[i].hill_flv.optimal_fiber_length, s * th->muscles[i].hill_flv.optimal_fiber_length, 1e-9);
+            ENSURE_NEAR(uh->muscles[i].hill_flv.tendon_slack_length, s * th->muscles[i].hill_flv.tendon_slack_length, 1e-9);
+            ENSURE_NEAR(uh->muscles[i].hill_flv.max_isometric_force, th->muscles[i].hill_flv.max_isometric_force, 1e-9);
+        }
+        model_free(th), model_free(uh), free(th), free(uh);
+        ENSURE(do_register(bones, out, FIT_SIMILARITY, &err) == 0);
+    }
     /* register refuses to overwrite without --force */
     FILE *devnull = fopen("/dev/null", "w");
     RegisterOptions o = {"scenes/elbow.yaml", bones, out, FIT_SIMILARITY, 0, 0.005, devnull};
