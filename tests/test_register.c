@@ -379,6 +379,20 @@ static int test_register_similarity(void) {
         v3_add(wt, wt, t->elbow.humerus_translation);
         for (int k = 0; k < 3; k++) ENSURE_NEAR(wu[k], s * wt[k], 1e-9);
     }
+    /* a thin-plate spline through exact similarity data is that similarity */
+    {
+        ElbowModel *ut = calloc(1, sizeof *ut);
+        ElbowError et = {0, ""};
+        ENSURE(ut && do_register(bones, out, FIT_TPS, &et) == 0);
+        ENSURE(load(out, ut) == 0);
+        double worst_tps;
+        ENSURE(!check_mapped(t, ut, &x, 0.0005, &worst_tps));
+        printf("similarity copy, tps fit: worst mapped point %.3g mm\n", 1000 * worst_tps);
+        for (int i = 0; i < t->nmuscles; i++)
+            for (int k = 0; k < t->muscles[i].nwraps; k++)
+                ENSURE_NEAR(ut->muscles[i].wraps[k].radius, s * t->muscles[i].wraps[k].radius, 1e-6);
+        model_free(ut), free(ut);
+    }
     /* a template with Hill-type muscles: fibre and tendon lengths scale with the paths */
     {
         ElbowModel *th = calloc(1, sizeof *th), *uh = calloc(1, sizeof *uh);
