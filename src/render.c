@@ -12,10 +12,10 @@
  *
  * Speed (llvmpipe, 2 cores, 640x480): the meshes are static in their reference frame, so
  * each is recorded once into a display list (Mesa keeps it as a vertex buffer) and placed per
- * frame by the modelview. Back faces are culled for the bones (model_finalize guarantees
- * closed, counter-clockwise solids) and the muscle tubes, which halves llvmpipe's triangle
- * work. Muscle tubes are generated on the CPU each frame into one glBegin/glEnd batch (a
- * display-list call per segment costs more than the triangles); arrows and axes are unit
+ * frame by the modelview. Back faces are culled for the bones (closed, counter-clockwise
+ * solids; a mesh with holes, accepted for drawing, is drawn two-sided) and the muscle tubes,
+ * which halves llvmpipe's triangle work. Muscle tubes are generated on the CPU each frame
+ * into one glBegin/glEnd batch (a display-list call per segment costs more than the triangles); arrows and axes are unit
  * shapes in display lists, stretched by the modelview (GL_NORMALIZE restores unit normals).
  * Measured with the shipped meshes (19.2k triangles) and nine muscles: ~300-380 frames/s.
  *
@@ -868,7 +868,7 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
     glDepthFunc(GL_LESS);
     glShadeModel(GL_SMOOTH);
     glEnable(GL_NORMALIZE);
-    /* bones (checked closed solids, counter-clockwise) and muscle tubes are closed: skip
+    /* bones (closed solids, counter-clockwise, but the open ones) and muscle tubes are closed: skip
      * their back faces, which halves llvmpipe's triangle work */
     glEnable(GL_CULL_FACE);
     glCullFace(GL_BACK);
@@ -891,10 +891,15 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
         sim_body_pose(s, i, R, t);
         m4_from_pose(M, R, t);
         glColor3dv(m->bodies[i].color);
+        /* a mesh that is not a closed solid (accepted for drawing, model_finalize) is drawn
+         * two-sided: through its holes the inside shows instead of nothing */
+        int open_mesh = mesh_defects_any(&m->mesh_defects[i]);
+        if (open_mesh) glDisable(GL_CULL_FACE);
         glPushMatrix();
         glMultMatrixd(M);
         glCallList(rd->body_list[i]);
         glPopMatrix();
+        if (open_mesh) glEnable(GL_CULL_FACE);
     }
 
     /* muscles, then loads and axes (unit shapes, drawn two-sided) */
