@@ -16,7 +16,8 @@
  * solids; a mesh with holes, accepted for drawing, is drawn two-sided) and the muscle tubes,
  * which halves llvmpipe's triangle work. Muscle tubes are generated on the CPU each frame
  * into one glBegin/glEnd batch (a display-list call per segment costs more than the
- * triangles); arrows and axes are unit shapes in display lists, stretched by the modelview (GL_NORMALIZE restores unit normals).
+ * triangles); arrows and axes are unit shapes in display lists, stretched by the modelview
+ * (GL_NORMALIZE restores unit normals).
  * Measured with the shipped meshes (19.2k triangles) and nine muscles: ~300-380 frames/s.
  *
  * The OSMesa buffer is bottom-up by default; OSMESA_Y_UP = 0 makes it top row first, the
