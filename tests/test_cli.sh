@@ -154,5 +154,21 @@ err=$("$elbowsim" check tests/scenes/bare_model.yaml \
 if [ "$rc" = 0 ] && [[ "$err" == *"warning: "*"model.muscles.idle.path: every point is on body 'radius' (or welded to it)"* ]]; then
   ok "muscle on one rigid body: warned"
 else bad "muscle on one body: rc $rc: $err"; fi
+
+# elbowsim lengths: a header with units, one row per muscle and pose; a bad --pose is a usage error
+out=$("$elbowsim" lengths scenes/elbow_hill.yaml --pose flexion=0:150:15,pronation=0 2>/dev/null); rc=$?
+rows=$(printf '%s\n' "$out" | grep -c '^[0-9.-]*,0,')
+if [ "$rc" = 0 ] && [[ "$out" == *"flexion_deg,pronation_deg,muscle,law,path_length_m,fiber_length_m,tendon_length_m,fiber_length_norm,passive_force_N"* ]] &&
+   [ "$rows" = 99 ]; then ok "lengths: 11 poses x 9 muscles with a header"; else bad "lengths: rc $rc, $rows rows"; fi
+"$elbowsim" lengths scenes/elbow_hill.yaml --pose flexion=90:0:10 >/dev/null 2>&1; rc=$?
+[ "$rc" = 2 ] && ok "lengths: a bad --pose exits 2" || bad "lengths bad --pose: rc $rc"
+# check prints the model report; a run writes it and its summary
+out=$("$elbowsim" check scenes/elbow.yaml 2>/dev/null); rc=$?
+if [ "$rc" = 0 ] && [[ "$out" == *"model_report:"*"mass_source: explicit"*"segments:"*"upper_arm: {mass_kg: 2.0325"* ]]; then
+  ok "check prints the model report"; else bad "check model report: rc $rc"; fi
+run scenes/elbow.yaml --set experiment.duration=0.01 --set output.name=report
+if grep -q "^  humerus:" "$root/report/model_report.yaml" && grep -q "model_report: model_report.yaml" "$root/report/metadata.yaml" &&
+   grep -q "^  segments:" "$root/report/metadata.yaml"; then ok "a run writes model_report.yaml and its summary";
+else bad "run model report"; fi
 echo "$((n - fail))/$n passed"
 [ "$fail" -eq 0 ]
