@@ -43,6 +43,7 @@
 #include "law_degroote.h"
 
 #include <math.h>
+#include <string.h>
 #include <stddef.h>
 
 #include "law_util.h"
@@ -68,6 +69,7 @@ static const double DG_B[3][4] = {
 
 DeGrooteParams degroote_default_params(void) {
     DeGrooteParams p;
+    memset(&p, 0, sizeof p); /* tendon_slack_auto 0, and the padding, for byte comparisons */
     p.max_isometric_force = 1000.0;
     p.optimal_fiber_length = 0.1;
     p.tendon_slack_length = 0.2;

@@ -13,7 +13,6 @@ typedef struct {
     double max_isometric_force;      /* F0, N */
     double optimal_fiber_length;     /* lopt, m */
     double tendon_slack_length;      /* lts, m */
-    int tendon_slack_auto;           /* 1: the scene said `auto`: lts is fitted (model_check.h) */
     double pennation_angle;          /* alpha0, pennation at lopt, rad */
     double max_contraction_velocity; /* vmax, optimal fibre lengths per second, 1/s */
     double passive_strain_at_one;    /* e0: fibre strain where fPE = 1, - */
@@ -22,6 +21,7 @@ typedef struct {
     double tau_deact;                /* deactivation time constant tau_d, s */
     double activation_smoothing;     /* b of the tanh switch between tau_a and tau_d, - */
     double min_activation;           /* lower bound of activation (and of the excitation used), - */
+    int tendon_slack_auto;           /* 1: the scene said `auto`: lts is fitted (model_check.h) */
 } DeGrooteParams;
 
 typedef struct {

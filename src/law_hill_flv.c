@@ -68,6 +68,7 @@
 #include "law_hill_flv.h"
 
 #include <math.h>
+#include <string.h>
 #include <stddef.h>
 
 #include "muscle_law_class.h"
@@ -81,6 +82,7 @@
 /* Thelen 2003 curve constants, OpenSim activation defaults, OpenSim Muscle geometry defaults */
 HillFlvParams hill_flv_default_params(void) {
     HillFlvParams p;
+    memset(&p, 0, sizeof p); /* tendon_slack_auto 0, and the padding */
     p.max_isometric_force = 1000.0;
     p.optimal_fiber_length = 0.1;
     p.tendon_slack_length = 0.2;

@@ -1,4 +1,4 @@
-# expect: 4 body 'probe' (mesh bad/../meshes/tetra_open.obj): not a closed solid, so its mass would be wrong: mesh is not a valid closed solid (4 vertices, 3 triangles): open: 3 boundary edge(s)
+# expect: 4 body 'probe' (mesh bad/../meshes/tetra_open.obj, 3 triangles): not a closed solid, so its mass from density x volume would be wrong: open: 3 boundary edge(s)
 include: ../scenes/bare_model.yaml
 model:
   bodies:
