@@ -593,6 +593,27 @@ static int test_scene_landmark_checks(void) {
     ENSURE(m && load("scenes/elbow.yaml", m) == 0);
     ENSURE(m->nwarnings == 0);
     ENSURE(m->bodies[model_find_body(m, "humerus")].nlandmarks == 6);
+    /* the scene's landmarks are meshes/landmarks.txt's (the generator's) wherever it names them */
+    FILE *f = fopen("meshes/landmarks.txt", "r");
+    ENSURE(f);
+    char line[256], name[64];
+    int same = 0;
+    while (fgets(line, sizeof line, f)) {
+        double p[3];
+        if (sscanf(line, "landmark %63s %lf %lf %lf", name, &p[0], &p[1], &p[2]) != 4) continue;
+        for (int b = 0; b < m->nbodies; b++)
+            for (int k = 0; k < m->bodies[b].nlandmarks; k++)
+                if (!strcmp(m->bodies[b].landmarks[k].name, name)) {
+                    if (v3_dist(m->bodies[b].landmarks[k].point, p) > 1e-9)
+                        fprintf(stderr, "%s: scene %g %g %g, meshes/landmarks.txt %g %g %g\n", name,
+                                m->bodies[b].landmarks[k].point[0], m->bodies[b].landmarks[k].point[1],
+                                m->bodies[b].landmarks[k].point[2], p[0], p[1], p[2]);
+                    ENSURE(v3_dist(m->bodies[b].landmarks[k].point, p) <= 1e-9);
+                    same++;
+                }
+    }
+    fclose(f);
+    ENSURE(same == 13);
     model_free(m);
     model_init(m);
     const char *over[1] = {"model.elbow.druj=[0.0, -0.228, 0.004]"};
