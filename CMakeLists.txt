@@ -16,6 +16,8 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
+pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # landmark fits (src/landmark_fit.c)
+pkg_check_modules(QHULL   REQUIRED IMPORTED_TARGET qhull_r) # convex hulls, reentrant Qhull (src/hull.c)
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -81,8 +83,11 @@ elbow_layer(elbow_core
   src/sim.c         # ElbowModel -> ODE state, staged step, coordinates, residuals
   src/reactions.c   # joint reaction forces from ODE joint feedback
   src/invdyn.c      # inverse dynamics through ODE, zero-lag low-pass, muscle capacity
+  src/landmark_fit.c # similarity / affine / thin-plate-spline landmark fits (GSL)
+  src/model_check.c # misplacement checks, muscle-tendon lengths at a pose, tendon slack fitting
+  src/model_report.c # the model report: mass properties with their sources, anthropometry
 )
-target_link_libraries(elbow_core_obj PUBLIC PkgConfig::ODE m)
+target_link_libraries(elbow_core_obj PUBLIC PkgConfig::ODE PkgConfig::GSL m)
 
 elbow_layer(elbow_io
   src/schema_read.c # schema machinery: YAML tree -> struct through a section's table
@@ -91,8 +96,10 @@ elbow_layer(elbow_io
   src/mesh.c        # assimp import and mesh topology checks
   src/model_meshes.c # model_finalize: load the meshes, then model_derive (core)
   src/output.c      # run folder, CSV, metadata
+  src/landmarks.c   # 3D Slicer markups files (.mrk.json, .fcsv) -> landmarks
+  src/hull.c        # convex hull of a mesh (Qhull), for mass_from: convex_hull
 )
-target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG)
+target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::QHULL)
 
 # OSMesa only: never find_package(OpenGL); linking libGL/libOpenGL before OSMesa turns every
 # GL call into a silent no-op (render_create detects it: GL_RENDERER is NULL).
@@ -121,6 +128,7 @@ elbow_layer(elbow_app
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
   src/paper.c       # paper-report: the paper's section VI experiments against its statements
+  src/register.c    # elbowsim register: a template model mapped onto the user's bones by landmark fits
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
 
@@ -157,7 +165,7 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
-set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
+set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt gsl qhull_r")
 if(ELBOW_WITH_RENDER)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()
@@ -204,6 +212,7 @@ if(ELBOW_BUILD_TESTS)
   elbow_add_test(test_invdyn)
   elbow_add_test(test_staticopt)
   elbow_add_test(test_physio_arm)
+  elbow_add_test(test_register)
   add_test(NAME test_include_graph COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_include_graph.sh)
   add_test(NAME test_schema_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_schema_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md)
   add_test(NAME test_paper_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_paper_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md
@@ -229,6 +238,7 @@ if(ELBOW_BUILD_TESTS)
              ${ELBOW_WITH_RENDER} ${ELBOW_WITH_PLOT} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endif()
   elbow_add_test(test_scene)
+  elbow_add_test(test_model_check) # imperfect meshes, hulls, model report, misplacement warnings, lengths
   # a change detector, not a physics test: every shipped scene's CSV bytes against
   # tests/golden/trajectories.sha256 (regenerate with --update when a change is intended)
   add_test(NAME test_golden_change_detector COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_golden.sh $<TARGET_FILE:elbowsim>)

@@ -21,6 +21,7 @@ typedef struct {
     double tau_deact;                /* deactivation time constant tau_d, s */
     double activation_smoothing;     /* b of the tanh switch between tau_a and tau_d, - */
     double min_activation;           /* lower bound of activation (and of the excitation used), - */
+    int tendon_slack_auto;           /* 1: the scene said `auto`: lts is fitted (model_check.h) */
 } DeGrooteParams;
 
 typedef struct {

@@ -7,9 +7,11 @@
 
 #include "errors.h"
 #include "interrupt.h"
+#include "model_report.h"
 #include "output.h"
 #include "paper.h"
 #include "plot.h"
+#include "register.h"
 #include "run.h"
 #include "scene.h"
 #include "study.h"
@@ -21,8 +23,10 @@ static void usage(FILE *f) {
             "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--allow-large]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
+            "       elbowsim lengths <scene.yaml> [--pose flexion=DEG|FROM:TO:STEP,pronation=...] [--set ...]\n"
             "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
+            "       elbowsim register <template.yaml> --bones BONES.yaml -o OUT.yaml [--fit similarity|affine|tps] [--max-residual MM] [--force]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
             "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
             "       elbowsim paper-report [--markdown] [--scenes DIR]   the paper's section VI criteria: paper, ours,\n"
@@ -30,7 +34,9 @@ static void usage(FILE *f) {
             "       elbowsim --version | --help\n"
             "\n"
             "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
-            "  check   validate the scene and its meshes without simulating\n"
+            "  check   validate the scene and its meshes without simulating; prints the model report\n"
+            "          (each body's mass, COM, principal inertia, volume, bounding box, unit guess, sources)\n"
+            "  lengths each muscle's path, fibre and tendon lengths at the poses (default: the initial pose)\n"
             "  --set   override one scene value, e.g. --set experiment.duration=2\n"
             "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
             "  --force replace an existing run folder of the same name\n"
@@ -43,6 +49,9 @@ static void usage(FILE *f) {
             "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
             "  --cutoff  low-pass cut-off of the motion [Hz], default 6 (zero-lag 4th-order Butterworth); 0 = none\n"
             "  --passive inverse dynamics: include the passive muscle forces and the joint damping\n"
+            "  register  map the template's muscles, wraps and joint centres onto your bones by a landmark\n"
+            "            fit per bone (default similarity); writes OUT.yaml (--force replaces it) and prints\n"
+            "            each landmark's residual, warning above --max-residual (default 5 mm)\n"
             "\n"
             "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
             "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
@@ -62,6 +71,53 @@ static int stdout_checked(int rc) {
 }
 
 static int real_main(int argc, char **argv);
+
+static int register_main(int argc, char **argv) {
+    RegisterOptions o = {0};
+    o.fit = FIT_SIMILARITY;
+    o.warn_residual = 0.005;
+    o.report = stdout;
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--bones") && v) {
+            o.bones_path = v, i++;
+        } else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && v) {
+            o.out_path = v, i++;
+        } else if (!strcmp(a, "--fit") && v) {
+            int k = model_enum_index(fit_kind_names, FIT_KIND_COUNT, v);
+            if (k < 0) {
+                fprintf(stderr, "elbowsim: --fit takes similarity, affine or tps, not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            o.fit = (FitKind)k, i++;
+        } else if (!strcmp(a, "--max-residual") && v) {
+            char *end;
+            double mm = strtod(v, &end);
+            if (*end || !(mm > 0 && mm <= 1000)) {
+                fprintf(stderr, "elbowsim: --max-residual takes millimetres in (0, 1000], not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            o.warn_residual = mm / 1000, i++;
+        } else if (!strcmp(a, "--force")) {
+            o.force = 1;
+        } else if (a[0] == '-' || o.template_path) {
+            fprintf(stderr, "elbowsim: register: unexpected argument '%s'\n", a);
+            usage(stderr);
+            return ELBOW_EXIT_USAGE;
+        } else {
+            o.template_path = a;
+        }
+    }
+    if (!o.template_path || !o.bones_path || !o.out_path) {
+        fprintf(stderr, "elbowsim: register needs a template scene, --bones FILE and -o OUT.yaml\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    int rc = register_scene(&o, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
 
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
@@ -217,7 +273,8 @@ static int real_main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
+    if (!strcmp(cmd, "register")) return register_main(argc, argv);
+    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms") && strcmp(cmd, "lengths")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);
         return ELBOW_EXIT_USAGE;
@@ -226,6 +283,7 @@ static int real_main(int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
+    const char *pose = NULL;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
@@ -254,6 +312,8 @@ static int real_main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--pose") && i + 1 < argc && !strcmp(cmd, "lengths")) {
+            pose = argv[++i];
         } else if (!strcmp(a, "--no-plots")) {
             plots = 0;
         } else if (!strcmp(a, "--frames")) {
@@ -293,6 +353,18 @@ static int real_main(int argc, char **argv) {
         free(m);
         return rc;
     }
+    if (!strcmp(cmd, "lengths")) {
+        ElbowModel *m = calloc(1, sizeof *m);
+        if (!m) return ELBOW_EXIT_INTERNAL;
+        RunPoseRange range[2];
+        int rc = run_load_model(scene, overrides, noverrides, m, &err);
+        if (!rc) rc = run_parse_pose(pose ? pose : "", m, range, &err);
+        if (!rc) rc = run_lengths_table(m, range, stdout, &err);
+        if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+        model_free(m);
+        free(m);
+        return rc;
+    }
     if (!strcmp(cmd, "check")) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
@@ -302,6 +374,8 @@ static int real_main(int argc, char **argv) {
         else {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
             printf("elbowsim: %s is valid: %d bodies, %d loads\n", scene, m->nbodies, m->nloads);
+            printf("model_report:    # elbowsim check: mass properties with their sources\n");
+            model_report_write(stdout, m, 2);
         }
         model_free(m);
         free(m);

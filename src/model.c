@@ -49,6 +49,25 @@ const char *model_camera_problem(const RenderDef *r, const char **key) {
     return NULL;
 }
 
+/* anatomical landmarks a body may name (README "Your own bones"); the shipped meshes' values
+ * are in meshes/landmarks.txt */
+const char *const landmark_names[] = {
+    "trochlea_centre", "capitulum_centre", "medial_epicondyle", "lateral_epicondyle", "humeral_head_centre",
+    "lesser_tubercle",
+    "olecranon_tip", "coronoid_tip", "trochlear_notch_centre", "radial_notch_centre", "ulnar_head_centre",
+    "ulnar_styloid_tip",
+    "radial_head_centre", "radial_tuberosity", "ulnar_notch_centre", "distal_radius_centre", "radial_styloid_tip", NULL};
+const char *const landmark_bones[] = {
+    "humerus", "humerus", "humerus", "humerus", "humerus", "humerus",
+    "ulna", "ulna", "ulna", "ulna", "ulna", "ulna",
+    "radius", "radius", "radius", "radius", "radius", NULL};
+
+int model_landmark_index(const char *name) {
+    for (int i = 0; landmark_names[i]; i++)
+        if (!strcmp(landmark_names[i], name)) return i;
+    return -1;
+}
+
 int model_find_body(const ElbowModel *m, const char *name) {
     for (int i = 0; i < m->nbodies; i++)
         if (strcmp(m->bodies[i].name, name) == 0) return i;
@@ -56,7 +75,10 @@ int model_find_body(const ElbowModel *m, const char *name) {
 }
 
 void model_free(ElbowModel *m) {
-    for (int i = 0; i < ELBOW_MAX_BODIES; i++) mesh_free(&m->meshes[i]);
+    for (int i = 0; i < ELBOW_MAX_BODIES; i++) {
+        mesh_free(&m->meshes[i]);
+        mesh_free(&m->hulls[i]);
+    }
     for (int i = 0; i < m->nloads; i++) {
         free(m->loads[i].table);
         m->loads[i].table = NULL;
@@ -223,6 +245,7 @@ static int body_mass(ElbowModel *m, int i, ElbowError *err) {
     BodyDef *b = &m->bodies[i];
     char msg[1024] = "";
     MassProps *p = &m->own_mass[i];
+    const Mesh *mm = b->mass_from == MASS_MESH_HULL ? &m->hulls[i] : &m->meshes[i];
     switch (b->mass_source) {
     case MASS_EXPLICIT:
         p->mass = b->mass;
@@ -243,12 +266,12 @@ static int body_mass(ElbowModel *m, int i, ElbowError *err) {
         }
         return 0;
     case MASS_FROM_DENSITY:
-        if (massprops_from_mesh(&m->meshes[i], b->density, p, msg, sizeof msg))
+        if (massprops_from_mesh(mm, b->density, p, msg, sizeof msg))
             return elbow_fail(err, ELBOW_EXIT_MESH, "%s: body '%s' (mesh %s): %s", m->scene_path,
                               b->name, b->mesh_path, msg);
         return 0;
     case MASS_FROM_MESH_SCALED:
-        if (massprops_from_mesh_mass(&m->meshes[i], b->mass, p, msg, sizeof msg))
+        if (massprops_from_mesh_mass(mm, b->mass, p, msg, sizeof msg))
             return elbow_fail(err, ELBOW_EXIT_MESH, "%s: body '%s' (mesh %s): %s", m->scene_path,
                               b->name, b->mesh_path, msg);
         return 0;
