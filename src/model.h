@@ -164,18 +164,25 @@ typedef struct {
 /* ------------------------------------------------------------------ render --- */
 
 typedef enum { VIEW_FRONT = 0, VIEW_SIDE, VIEW_TOP, VIEW_FOLLOW, VIEW_CUSTOM } CameraView;
+/* how named views (front, side, top) frame the arm: its whole range of motion (a fixed camera),
+ * or the pose of each frame (the arm fills every frame; the camera moves) */
+typedef enum { FRAMING_RANGE = 0, FRAMING_POSE } Framing;
 
 typedef struct {
     int enabled;               /* write PNG frames (also --frames) */
     int width, height;         /* [px] */
     double fps;                /* frames per simulated second */
     CameraView view;           /* named view, or custom eye/target/up */
+    Framing framing;           /* named views: range of motion or each frame's pose */
     double eye[3], target[3], up[3]; /* [m] world, VIEW_CUSTOM */
     double fov_deg;            /* vertical field of view [deg] */
     double distance;           /* [m] camera distance for named views */
     double background[3];      /* 0..1 */
     int draw_muscles, draw_loads, draw_axes, draw_grid, draw_overlay;
+    int draw_wraps, draw_points, draw_joints; /* wrap surfaces, muscle path points, joint centres */
     int muscle_width_by_force; /* tube radius grows with tension */
+    double muscle_radius;      /* [m] muscle tube radius (at zero tension with muscle_width_by_force) */
+    int antialias;             /* supersampling factor per axis: 1 = off, 2 = 2x2 samples per pixel */
     int video;                 /* assemble frames.mp4 with ffmpeg (also --video) */
 } RenderDef;
 
@@ -203,11 +210,13 @@ typedef struct {
 #define LOAD_PROFILE_COUNT 4
 #define COORDINATE_COUNT 2
 #define CAMERA_VIEW_COUNT 5
+#define FRAMING_COUNT 2
 extern const char *const humeroulnar_names[HUMEROULNAR_COUNT];   /* ball_amotor, hinge */
 extern const char *const load_profile_names[LOAD_PROFILE_COUNT]; /* constant, step, ramp, table */
 /* muscle_law_names: muscle_law.h (generated from the list of laws) */
 extern const char *const coordinate_names[COORDINATE_COUNT];     /* flexion, pronation */
 extern const char *const camera_view_names[CAMERA_VIEW_COUNT];   /* front, side, top, follow, custom */
+extern const char *const framing_names[FRAMING_COUNT];           /* range, pose */
 /* the name of a coordinate ("flexion", "pronation"; "?" out of range) */
 const char *coordinate_name(Coordinate c);
 /* why a custom camera cannot be used (NULL = it can): eye at the target, up zero or along

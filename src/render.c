@@ -5,10 +5,12 @@
  * silent no-op, which render_create detects through
  * glGetString(GL_RENDERER) == NULL.
  *
- * Frame pipeline (render_draw): camera from the RenderDef and the state -> clear ->
- * grid -> bones (one display list per mesh, compiled once at render_create, placed with the
- * body's pose; GL rotates the normals with the modelview) -> muscle tubes -> load arrows ->
- * joint axes -> glFinish -> text overlay written into the pixels on the CPU.
+ * Frame pipeline (render_draw): camera from the RenderDef and the state (pose framing refits
+ * it) -> clear -> grid -> bones (one display list per mesh, compiled once at render_create,
+ * placed with the body's pose; GL rotates the normals with the modelview) -> muscle tubes ->
+ * load arrows -> joint axes -> wrap surfaces -> path points and joint centres -> glFinish ->
+ * supersampled buffer box-filtered into the frame -> load labels, text and colour bar written
+ * into the pixels on the CPU.
  *
  * Speed (llvmpipe, 2 cores, 640x480): the meshes are static in their reference frame, so
  * each is recorded once into a display list (Mesa keeps it as a vertex buffer) and placed per
@@ -53,7 +55,6 @@ extern char **environ;
 
 #define RENDER_TUBE_SIDES 12       /* segments around a muscle tube / axis / arrow shaft */
 #define RENDER_SPHERE_STACKS 8     /* latitude bands of a joint sphere */
-#define RENDER_MUSCLE_RADIUS 0.004 /* [m] tube radius at zero tension (or always) */
 #define RENDER_LOAD_M_PER_N 0.01   /* [m/N] arrow length per newton */
 #define RENDER_LOAD_MAX_LEN 0.25   /* [m] longest arrow */
 #define RENDER_TARGET_DROP 0.05    /* [m] without meshes, named views look this far below the trochlea */
@@ -70,8 +71,17 @@ __attribute__((visibility("default"))) const char *__lsan_default_suppressions(v
 
 struct Renderer {
     OSMesaContext ctx;
-    unsigned char *pixels;               /* [width*height*4] RGBA colour buffer, top row first */
+    unsigned char *pixels;               /* [width*height*4] RGBA frame, top row first */
     int width, height;
+    int ss;                              /* supersampling factor per axis (1 = GL draws into pixels) */
+    unsigned char *glbuf;                /* [ss*width * ss*height * 4] GL buffer when ss > 1, else pixels */
+    int gl_w, gl_h;                      /* [px] GL buffer size */
+    int nlabels;                         /* load labels of the frame being drawn */
+    double label_at[ELBOW_MAX_LOADS][3]; /* [m] world: arrow tips */
+    double label_newton[ELBOW_MAX_LOADS]; /* [N] magnitudes */
+    int band_top, band_bottom;           /* [px] overlay bands: text on top, colour bar at the bottom */
+    int box[4];                          /* [px] x0, y0, x1, y1: the region named views frame the arm in */
+    double fixed_distance;               /* [m] the RenderDef's distance (0 = fit) */
     RenderDef def;                       /* copied at create */
     const ElbowModel *model;             /* borrowed: the model the lists were built from */
     GLuint body_list[ELBOW_MAX_BODIES];  /* display list per body mesh, 0 = no mesh */
@@ -79,7 +89,7 @@ struct Renderer {
     GLuint sphere_list;                  /* unit sphere */
     GLuint cone_list;                    /* unit cone: base radius 1 at z = 0, apex at z = 1, closed */
     double view[16], proj[16];           /* column-major camera of the last frame */
-    double center[3];                    /* [m] world: named views aim here (arm_bounds centre) */
+    double center[3];                    /* [m] world: named views aim here (frame_view) */
     double grid_y;                       /* [m] world height of the ground grid */
 };
 
@@ -187,6 +197,88 @@ static void draw_text(unsigned char *px, int w, int h, int x0, int y0, int scale
         }
 }
 
+/* ------------------------------------------------------------------- colour map --- */
+
+/* viridis, the perceptually uniform colour map of matplotlib (van der Walt and Smith, 2015;
+ * matplotlib's _cm_listed.py _viridis_data): all 256 published entries, sRGB in 0..1 */
+static const float VIRIDIS[256][3] = {
+    {0.267004, 0.004874, 0.329415}, {0.268510, 0.009605, 0.335427}, {0.269944, 0.014625, 0.341379}, {0.271305, 0.019942, 0.347269},
+    {0.272594, 0.025563, 0.353093}, {0.273809, 0.031497, 0.358853}, {0.274952, 0.037752, 0.364543}, {0.276022, 0.044167, 0.370164},
+    {0.277018, 0.050344, 0.375715}, {0.277941, 0.056324, 0.381191}, {0.278791, 0.062145, 0.386592}, {0.279566, 0.067836, 0.391917},
+    {0.280267, 0.073417, 0.397163}, {0.280894, 0.078907, 0.402329}, {0.281446, 0.084320, 0.407414}, {0.281924, 0.089666, 0.412415},
+    {0.282327, 0.094955, 0.417331}, {0.282656, 0.100196, 0.422160}, {0.282910, 0.105393, 0.426902}, {0.283091, 0.110553, 0.431554},
+    {0.283197, 0.115680, 0.436115}, {0.283229, 0.120777, 0.440584}, {0.283187, 0.125848, 0.444960}, {0.283072, 0.130895, 0.449241},
+    {0.282884, 0.135920, 0.453427}, {0.282623, 0.140926, 0.457517}, {0.282290, 0.145912, 0.461510}, {0.281887, 0.150881, 0.465405},
+    {0.281412, 0.155834, 0.469201}, {0.280868, 0.160771, 0.472899}, {0.280255, 0.165693, 0.476498}, {0.279574, 0.170599, 0.479997},
+    {0.278826, 0.175490, 0.483397}, {0.278012, 0.180367, 0.486697}, {0.277134, 0.185228, 0.489898}, {0.276194, 0.190074, 0.493001},
+    {0.275191, 0.194905, 0.496005}, {0.274128, 0.199721, 0.498911}, {0.273006, 0.204520, 0.501721}, {0.271828, 0.209303, 0.504434},
+    {0.270595, 0.214069, 0.507052}, {0.269308, 0.218818, 0.509577}, {0.267968, 0.223549, 0.512008}, {0.266580, 0.228262, 0.514349},
+    {0.265145, 0.232956, 0.516599}, {0.263663, 0.237631, 0.518762}, {0.262138, 0.242286, 0.520837}, {0.260571, 0.246922, 0.522828},
+    {0.258965, 0.251537, 0.524736}, {0.257322, 0.256130, 0.526563}, {0.255645, 0.260703, 0.528312}, {0.253935, 0.265254, 0.529983},
+    {0.252194, 0.269783, 0.531579}, {0.250425, 0.274290, 0.533103}, {0.248629, 0.278775, 0.534556}, {0.246811, 0.283237, 0.535941},
+    {0.244972, 0.287675, 0.537260}, {0.243113, 0.292092, 0.538516}, {0.241237, 0.296485, 0.539709}, {0.239346, 0.300855, 0.540844},
+    {0.237441, 0.305202, 0.541921}, {0.235526, 0.309527, 0.542944}, {0.233603, 0.313828, 0.543914}, {0.231674, 0.318106, 0.544834},
+    {0.229739, 0.322361, 0.545706}, {0.227802, 0.326594, 0.546532}, {0.225863, 0.330805, 0.547314}, {0.223925, 0.334994, 0.548053},
+    {0.221989, 0.339161, 0.548752}, {0.220057, 0.343307, 0.549413}, {0.218130, 0.347432, 0.550038}, {0.216210, 0.351535, 0.550627},
+    {0.214298, 0.355619, 0.551184}, {0.212395, 0.359683, 0.551710}, {0.210503, 0.363727, 0.552206}, {0.208623, 0.367752, 0.552675},
+    {0.206756, 0.371758, 0.553117}, {0.204903, 0.375746, 0.553533}, {0.203063, 0.379716, 0.553925}, {0.201239, 0.383670, 0.554294},
+    {0.199430, 0.387607, 0.554642}, {0.197636, 0.391528, 0.554969}, {0.195860, 0.395433, 0.555276}, {0.194100, 0.399323, 0.555565},
+    {0.192357, 0.403199, 0.555836}, {0.190631, 0.407061, 0.556089}, {0.188923, 0.410910, 0.556326}, {0.187231, 0.414746, 0.556547},
+    {0.185556, 0.418570, 0.556753}, {0.183898, 0.422383, 0.556944}, {0.182256, 0.426184, 0.557120}, {0.180629, 0.429975, 0.557282},
+    {0.179019, 0.433756, 0.557430}, {0.177423, 0.437527, 0.557565}, {0.175841, 0.441290, 0.557685}, {0.174274, 0.445044, 0.557792},
+    {0.172719, 0.448791, 0.557885}, {0.171176, 0.452530, 0.557965}, {0.169646, 0.456262, 0.558030}, {0.168126, 0.459988, 0.558082},
+    {0.166617, 0.463708, 0.558119}, {0.165117, 0.467423, 0.558141}, {0.163625, 0.471133, 0.558148}, {0.162142, 0.474838, 0.558140},
+    {0.160665, 0.478540, 0.558115}, {0.159194, 0.482237, 0.558073}, {0.157729, 0.485932, 0.558013}, {0.156270, 0.489624, 0.557936},
+    {0.154815, 0.493313, 0.557840}, {0.153364, 0.497000, 0.557724}, {0.151918, 0.500685, 0.557587}, {0.150476, 0.504369, 0.557430},
+    {0.149039, 0.508051, 0.557250}, {0.147607, 0.511733, 0.557049}, {0.146180, 0.515413, 0.556823}, {0.144759, 0.519093, 0.556572},
+    {0.143343, 0.522773, 0.556295}, {0.141935, 0.526453, 0.555991}, {0.140536, 0.530132, 0.555659}, {0.139147, 0.533812, 0.555298},
+    {0.137770, 0.537492, 0.554906}, {0.136408, 0.541173, 0.554483}, {0.135066, 0.544853, 0.554029}, {0.133743, 0.548535, 0.553541},
+    {0.132444, 0.552216, 0.553018}, {0.131172, 0.555899, 0.552459}, {0.129933, 0.559582, 0.551864}, {0.128729, 0.563265, 0.551229},
+    {0.127568, 0.566949, 0.550556}, {0.126453, 0.570633, 0.549841}, {0.125394, 0.574318, 0.549086}, {0.124395, 0.578002, 0.548287},
+    {0.123463, 0.581687, 0.547445}, {0.122606, 0.585371, 0.546557}, {0.121831, 0.589055, 0.545623}, {0.121148, 0.592739, 0.544641},
+    {0.120565, 0.596422, 0.543611}, {0.120092, 0.600104, 0.542530}, {0.119738, 0.603785, 0.541400}, {0.119512, 0.607464, 0.540218},
+    {0.119423, 0.611141, 0.538982}, {0.119483, 0.614817, 0.537692}, {0.119699, 0.618490, 0.536347}, {0.120081, 0.622161, 0.534946},
+    {0.120638, 0.625828, 0.533488}, {0.121380, 0.629492, 0.531973}, {0.122312, 0.633153, 0.530398}, {0.123444, 0.636809, 0.528763},
+    {0.124780, 0.640461, 0.527068}, {0.126326, 0.644107, 0.525311}, {0.128087, 0.647749, 0.523491}, {0.130067, 0.651384, 0.521608},
+    {0.132268, 0.655014, 0.519661}, {0.134692, 0.658636, 0.517649}, {0.137339, 0.662252, 0.515571}, {0.140210, 0.665859, 0.513427},
+    {0.143303, 0.669459, 0.511215}, {0.146616, 0.673050, 0.508936}, {0.150148, 0.676631, 0.506589}, {0.153894, 0.680203, 0.504172},
+    {0.157851, 0.683765, 0.501686}, {0.162016, 0.687316, 0.499129}, {0.166383, 0.690856, 0.496502}, {0.170948, 0.694384, 0.493803},
+    {0.175707, 0.697900, 0.491033}, {0.180653, 0.701402, 0.488189}, {0.185783, 0.704891, 0.485273}, {0.191090, 0.708366, 0.482284},
+    {0.196571, 0.711827, 0.479221}, {0.202219, 0.715272, 0.476084}, {0.208030, 0.718701, 0.472873}, {0.214000, 0.722114, 0.469588},
+    {0.220124, 0.725509, 0.466226}, {0.226397, 0.728888, 0.462789}, {0.232815, 0.732247, 0.459277}, {0.239374, 0.735588, 0.455688},
+    {0.246070, 0.738910, 0.452024}, {0.252899, 0.742211, 0.448284}, {0.259857, 0.745492, 0.444467}, {0.266941, 0.748751, 0.440573},
+    {0.274149, 0.751988, 0.436601}, {0.281477, 0.755203, 0.432552}, {0.288921, 0.758394, 0.428426}, {0.296479, 0.761561, 0.424223},
+    {0.304148, 0.764704, 0.419943}, {0.311925, 0.767822, 0.415586}, {0.319809, 0.770914, 0.411152}, {0.327796, 0.773980, 0.406640},
+    {0.335885, 0.777018, 0.402049}, {0.344074, 0.780029, 0.397381}, {0.352360, 0.783011, 0.392636}, {0.360741, 0.785964, 0.387814},
+    {0.369214, 0.788888, 0.382914}, {0.377779, 0.791781, 0.377939}, {0.386433, 0.794644, 0.372886}, {0.395174, 0.797475, 0.367757},
+    {0.404001, 0.800275, 0.362552}, {0.412913, 0.803041, 0.357269}, {0.421908, 0.805774, 0.351910}, {0.430983, 0.808473, 0.346476},
+    {0.440137, 0.811138, 0.340967}, {0.449368, 0.813768, 0.335384}, {0.458674, 0.816363, 0.329727}, {0.468053, 0.818921, 0.323998},
+    {0.477504, 0.821444, 0.318195}, {0.487026, 0.823929, 0.312321}, {0.496615, 0.826376, 0.306377}, {0.506271, 0.828786, 0.300362},
+    {0.515992, 0.831158, 0.294279}, {0.525776, 0.833491, 0.288127}, {0.535621, 0.835785, 0.281908}, {0.545524, 0.838039, 0.275626},
+    {0.555484, 0.840254, 0.269281}, {0.565498, 0.842430, 0.262877}, {0.575563, 0.844566, 0.256415}, {0.585678, 0.846661, 0.249897},
+    {0.595839, 0.848717, 0.243329}, {0.606045, 0.850733, 0.236712}, {0.616293, 0.852709, 0.230052}, {0.626579, 0.854645, 0.223353},
+    {0.636902, 0.856542, 0.216620}, {0.647257, 0.858400, 0.209861}, {0.657642, 0.860219, 0.203082}, {0.668054, 0.861999, 0.196293},
+    {0.678489, 0.863742, 0.189503}, {0.688944, 0.865448, 0.182725}, {0.699415, 0.867117, 0.175971}, {0.709898, 0.868751, 0.169257},
+    {0.720391, 0.870350, 0.162603}, {0.730889, 0.871916, 0.156029}, {0.741388, 0.873449, 0.149561}, {0.751884, 0.874951, 0.143228},
+    {0.762373, 0.876424, 0.137064}, {0.772852, 0.877868, 0.131109}, {0.783315, 0.879285, 0.125405}, {0.793760, 0.880678, 0.120005},
+    {0.804182, 0.882046, 0.114965}, {0.814576, 0.883393, 0.110347}, {0.824940, 0.884720, 0.106217}, {0.835270, 0.886029, 0.102646},
+    {0.845561, 0.887322, 0.099702}, {0.855810, 0.888601, 0.097452}, {0.866013, 0.889868, 0.095953}, {0.876168, 0.891125, 0.095250},
+    {0.886271, 0.892374, 0.095374}, {0.896320, 0.893616, 0.096335}, {0.906311, 0.894855, 0.098125}, {0.916242, 0.896091, 0.100717},
+    {0.926106, 0.897330, 0.104071}, {0.935904, 0.898570, 0.108131}, {0.945636, 0.899815, 0.112838}, {0.955300, 0.901065, 0.118128},
+    {0.964894, 0.902323, 0.123941}, {0.974417, 0.903590, 0.130215}, {0.983868, 0.904867, 0.136897}, {0.993248, 0.906157, 0.143936},
+};
+
+/* activation 0..1 -> viridis (linear between table entries; NaN and below 0 = 0, above 1 = 1) */
+static void activation_color(double a, double c[3]) {
+    if (!(a > 0.0)) a = 0.0;
+    if (a > 1.0) a = 1.0;
+    double x = a * 255.0;
+    int i = (int)floor(x);
+    if (i > 254) i = 254;
+    double t = x - i;
+    for (int k = 0; k < 3; k++) c[k] = (1.0 - t) * VIRIDIS[i][k] + t * VIRIDIS[i + 1][k];
+}
+
 /* ---------------------------------------------------------------- validation --- */
 
 /* 1 if all three components are finite */
@@ -259,112 +351,244 @@ static void box_add(double lo[3], double hi[3], const double x[3]) {
     }
 }
 
-/* World bounding box of the arm over its range of motion: the mesh vertices (about 2000 per
- * body at most) at 9 flexion angles from flexion_min to flexion_max and pronation_min, 0 and
- * pronation_max, placed by the arm's kinematics (kinematics.h, as sim_set_coordinates places them).
- * follow_half (may be NULL) gets the largest |x - c| per world axis over those poses, with c
- * the pose's trochlea-DRUJ midpoint (the follow view's target). Without meshes the box is the
- * single point 5 cm below the trochlea. Returns 1 if a mesh contributed. */
-static int arm_bounds(const ElbowModel *m, double lo[3], double hi[3], double follow_half[3]) {
+/* Sample points of the arm over its range of motion: the mesh vertices (every vertex, up to 5000 per
+ * body) at 9 flexion angles from flexion_min to flexion_max and pronation_min, 0 and
+ * pronation_max, placed by the arm's kinematics (kinematics.h, as sim_set_coordinates places
+ * them). With rel = 1 each point is taken relative to its pose's trochlea-DRUJ midpoint (the
+ * follow view's target). Without meshes: the single point 5 cm below the trochlea. Returns the
+ * number of points in *out (malloc'd, [n][3]; NULL and 0 when out of memory), *meshed = 1 if a
+ * mesh contributed. */
+static int arm_samples(const ElbowModel *m, int rel, double **out, int *meshed) {
     const ElbowDef *d = &m->elbow;
-    int any = 0;
-    double fh[3] = {0, 0, 0};
-    v3_set(lo, INFINITY, INFINITY, INFINITY);
-    v3_set(hi, -INFINITY, -INFINITY, -INFINITY);
+    int per_pose = 0;
+    for (int i = 0; i < m->nbodies; i++) {
+        const Mesh *me = &m->meshes[i];
+        int stride = me->nvertices / 5000 + 1;
+        if (me->nvertices > 0 && me->vertices) per_pose += (me->nvertices + stride - 1) / stride;
+    }
+    *meshed = per_pose > 0;
+    int cap = per_pose > 0 ? 27 * per_pose : 1, n = 0;
+    double *p = malloc((size_t)cap * 3 * sizeof *p);
+    *out = p;
+    if (!p) return 0;
+    if (per_pose == 0) {
+        humerus_placed(m, d->trochlea, p);
+        p[1] -= RENDER_TARGET_DROP;
+        if (rel) {
+            double c[3], druj[3];
+            humerus_placed(m, d->druj, druj);
+            humerus_placed(m, d->trochlea, c);
+            v3_add(c, c, druj);
+            v3_scale(c, c, 0.5);
+            v3_sub(p, p, c);
+        }
+        return 1;
+    }
     for (int fi = 0; fi < 9; fi++) {
         double flex = d->flexion_min + (d->flexion_max - d->flexion_min) * fi / 8.0;
         for (int pi = 0; pi < 3; pi++) {
             double pro = pi == 0 ? d->pronation_min : pi == 1 ? 0.0 : d->pronation_max;
             ArmPose P;
             kinematics_pose(m, flex, pro, 0.0, 0.0, &P);
-            /* the follow view's target: trochlea-DRUJ midpoint (the ulna's DRUJ) */
-            double uw[3], c[3];
-            m3_mulv(uw, P.R[d->ulna], d->druj);
-            v3_add(uw, uw, P.t[d->ulna]);
-            v3_add(c, P.trochlea, uw);
-            v3_scale(c, c, 0.5);
+            double uw[3], c[3] = {0, 0, 0};
+            if (rel) { /* the follow view's target: trochlea-DRUJ midpoint (the ulna's DRUJ) */
+                m3_mulv(uw, P.R[d->ulna], d->druj);
+                v3_add(uw, uw, P.t[d->ulna]);
+                v3_add(c, P.trochlea, uw);
+                v3_scale(c, c, 0.5);
+            }
             for (int i = 0; i < m->nbodies; i++) {
                 const Mesh *me = &m->meshes[i];
                 if (me->nvertices <= 0 || !me->vertices) continue;
-                int stride = me->nvertices / 2000 + 1;
-                for (int v = 0; v < me->nvertices; v += stride) {
-                    double w[3];
+                int stride = me->nvertices / 5000 + 1;
+                for (int v = 0; v < me->nvertices && n < cap; v += stride) {
+                    double *w = p + 3 * n++;
                     m3_mulv(w, P.R[i], me->vertices + 3 * v);
                     v3_add(w, w, P.t[i]);
-                    box_add(lo, hi, w);
-                    for (int k = 0; k < 3; k++) fh[k] = fmax(fh[k], fabs(w[k] - c[k]));
+                    v3_sub(w, w, c);
                 }
-                any = 1;
             }
         }
     }
-    if (!any) {
-        double c[3];
-        humerus_placed(m, d->trochlea, c);
-        c[1] -= RENDER_TARGET_DROP;
-        v3_copy(lo, c);
-        v3_copy(hi, c);
-    }
-    if (follow_half) v3_copy(follow_half, fh);
-    return any;
+    return n;
 }
 
-/* screen axes of a named view: world axis index shown left-right, bottom-top, along the view */
-static void view_axes(CameraView v, int *sx, int *sy, int *sz) {
-    switch (v) {
-    case VIEW_FRONT: *sx = 2; *sy = 1; *sz = 0; break; /* from +x: right = -z */
-    case VIEW_TOP: *sx = 2; *sy = 0; *sz = 1; break;   /* from +y, up +x: right = +z */
-    default: *sx = 0; *sy = 1; *sz = 2; break;         /* from +z: right = +x */
+/* text scale of the overlay [px per font pixel]: 1 up to 479 px high, 2 from 480, ... */
+static int overlay_scale(int height) { return height / 240 > 1 ? height / 240 : 1; }
+
+/* overlay bands [px]: the text line on top and the activation colour bar at the bottom (when
+ * muscles are drawn); the region named views frame the arm in (box: x0, y0, x1, y1) lies
+ * between them with a 3% margin all round */
+static void layout_frame(const ElbowModel *m, const RenderDef *r, int *top, int *bottom, int box[4]) {
+    int sc = overlay_scale(r->height);
+    *top = r->draw_overlay ? (FONT_ROWS + 4) * sc : 0;
+    *bottom = (r->draw_overlay && r->draw_muscles && m->nmuscles > 0) ? (FONT_ROWS + 4) * sc : 0;
+    int margin = (int)lround(0.03 * r->height);
+    box[0] = margin;
+    box[1] = *top + margin;
+    box[2] = r->width - margin;
+    box[3] = r->height - *bottom - margin;
+    if (box[3] <= box[1] + 4) { /* tiny frames: no room for bands */
+        box[1] = margin;
+        box[3] = r->height - margin;
     }
+}
+
+/* the direction from the target to the eye and the up vector of a named view */
+static void view_dirs(CameraView v, double back[3], double up[3]) {
+    switch (v) {
+    case VIEW_FRONT: v3_set(back, 1, 0, 0); v3_set(up, 0, 1, 0); break;
+    case VIEW_TOP: v3_set(back, 0, 1, 0); v3_set(up, 1, 0, 0); break;
+    default: v3_set(back, 0, 0, 1); v3_set(up, 0, 1, 0); break; /* side, follow, custom */
+    }
+}
+
+/* Fits a named view to the sample points: the target (moved only when shift) and the distance
+ * (only when *dist is 0 on entry) such that every point projects into the box (pixels) and
+ * the points' projected bounding box is centred in it. Deterministic fixed-point iteration on
+ * the exact perspective projection of about 4000 of the points, then the distance grows until
+ * every point is inside. */
+static void fit_view(const double *p, int n, const RenderDef *r, const int box[4], int shift, double target[3],
+                     double *dist) {
+    double b[3], up[3], s[3], u[3];
+    view_dirs(r->view, b, up);
+    v3_cross(s, up, b); /* screen right = f x up with f = -b */
+    v3_normalize(s);
+    v3_cross(u, b, s);
+    double tv = tan(DEG2RAD((r->fov_deg > 1.0 && r->fov_deg < 170.0) ? r->fov_deg : 35.0) * 0.5);
+    double aspect = (double)r->width / r->height;
+    double xl = -1.0 + 2.0 * box[0] / r->width, xr = -1.0 + 2.0 * box[2] / r->width;
+    double yt = 1.0 - 2.0 * box[1] / r->height, yb = 1.0 - 2.0 * box[3] / r->height;
+    int fit_d = !(*dist > 0.0);
+    double D = fit_d ? 1.0 : *dist;
+    int stride = n / 4000 + 1;
+    for (int it = 0; it < 60; it++) {
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        int behind = 0;
+        int step = it >= 40 ? 1 : stride; /* the fit on a subsample, the final check on all */
+        for (int k = 0; k < n; k += step) {
+            double e[3];
+            v3_sub(e, p + 3 * k, target);
+            double z = D - v3_dot(e, b);
+            if (!(z > 0.05 * D)) {
+                behind = 1;
+                continue;
+            }
+            double x = v3_dot(e, s) / (z * tv * aspect), y = v3_dot(e, u) / (z * tv);
+            x0 = fmin(x0, x); x1 = fmax(x1, x);
+            y0 = fmin(y0, y); y1 = fmax(y1, y);
+        }
+        int inside = !behind && x0 >= xl && x1 <= xr && y0 >= yb && y1 <= yt;
+        if (it >= 40) { /* settle: grow until everything is inside */
+            if (inside || !fit_d) break;
+            D *= 1.005;
+            continue;
+        }
+        if (behind) {
+            if (fit_d) D *= 2.0;
+            continue;
+        }
+        double dx = 0.5 * (x0 + x1) - 0.5 * (xl + xr), dy = 0.5 * (y0 + y1) - 0.5 * (yb + yt);
+        double k = fmax((x1 - x0) / (xr - xl), (y1 - y0) / (yt - yb));
+        if (!shift) /* the target stays put: the farthest side from it decides */
+            k = fmax(fmax(x1 / xr, x0 / xl), fmax(y1 / yt, y0 / yb));
+        if ((!fit_d || fabs(k - 1.0) < 1e-7) && (!shift || (fabs(dx) < 1e-7 && fabs(dy) < 1e-7))) it = 39; /* converged */
+        if (shift) {
+            v3_madd(target, target, s, dx * D * tv * aspect);
+            v3_madd(target, target, u, dy * D * tv);
+        }
+        if (fit_d && k > 0.0 && isfinite(k)) D *= k;
+    }
+    if (fit_d) *dist = D > 0.05 ? D : 0.05;
+}
+
+/* target and distance of a named view: the given distance (0 = fit) */
+static void frame_view(const ElbowModel *m, const RenderDef *r, double target[3], double *dist) {
+    int top, bottom, box[4], meshed;
+    layout_frame(m, r, &top, &bottom, box);
+    double *p = NULL;
+    int follow = r->view == VIEW_FOLLOW;
+    int n = arm_samples(m, follow, &p, &meshed);
+    *dist = r->distance;
+    if (follow) {
+        v3_set(target, 0, 0, 0); /* relative to the moving target */
+        if (n > 0) fit_view(p, n, r, box, 0, target, dist);
+    } else {
+        /* start from the centre of the points' box */
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (int k = 0; k < n; k++) box_add(lo, hi, p + 3 * k);
+        if (n > 0) {
+            v3_add(target, lo, hi);
+            v3_scale(target, target, 0.5);
+            fit_view(p, n, r, box, 1, target, dist);
+        } else {
+            humerus_placed(m, m->elbow.trochlea, target);
+        }
+    }
+    if (!(*dist > 0.0)) *dist = 1.0; /* out of memory for the samples */
+    free(p);
 }
 
 double render_fit_distance(const ElbowModel *m, const RenderDef *r) {
-    double lo[3], hi[3], fh[3];
-    arm_bounds(m, lo, hi, fh);
-    int sx, sy, sz;
-    view_axes(r->view, &sx, &sy, &sz);
-    double fov = (r->fov_deg > 1.0 && r->fov_deg < 170.0) ? r->fov_deg : 35.0;
-    double aspect = (r->width > 0 && r->height > 0) ? (double)r->width / r->height : 4.0 / 3.0;
-    double tv = tan(DEG2RAD(fov) * 0.5);
-    double hx = 0.5 * (hi[sx] - lo[sx]), hy = 0.5 * (hi[sy] - lo[sy]), hz = 0.5 * (hi[sz] - lo[sz]);
-    if (r->view == VIEW_FOLLOW) { /* the target moves with the forearm */
-        hx = fh[sx];
-        hy = fh[sy];
-        hz = fh[sz];
-    }
-    /* the near face of the box is hz closer to the eye than the target */
-    double d = 1.05 * fmax(hy / tv, hx / (tv * aspect)) + hz;
-    return d > 0.05 ? d : 0.05;
+    RenderDef q = *r;
+    if (q.view == VIEW_CUSTOM) q.view = VIEW_SIDE;
+    q.distance = 0.0;
+    double target[3], d;
+    frame_view(m, &q, target, &d);
+    return d;
 }
 
-/* camera matrices: named views aim at the arm's centre (rd->center), follow at the midpoint
- * of the trochlea and DRUJ world positions, custom at the def's target */
+/* framing: pose: the named view (front, side, top) fitted to the mesh vertices of the current
+ * pose (every vertex, up to 5000 per body), from the range-of-motion target; the distance is refitted unless
+ * the RenderDef gives one */
+static void frame_pose(Renderer *rd, const ElbowModel *m, const SimState *s) {
+    const RenderDef *r = &rd->def;
+    int n = 0;
+    for (int i = 0; i < m->nbodies; i++)
+        if (m->meshes[i].nvertices > 0 && m->meshes[i].vertices) {
+            int stride = m->meshes[i].nvertices / 5000 + 1;
+            n += (m->meshes[i].nvertices + stride - 1) / stride;
+        }
+    if (n == 0) return;
+    double *p = malloc((size_t)n * 3 * sizeof *p);
+    if (!p) return;
+    int k = 0;
+    for (int i = 0; i < m->nbodies; i++) {
+        const Mesh *me = &m->meshes[i];
+        if (me->nvertices <= 0 || !me->vertices) continue;
+        int stride = me->nvertices / 5000 + 1;
+        double R[9], t[3];
+        sim_body_pose(s, i, R, t);
+        for (int v = 0; v < me->nvertices && k < n; v += stride, k++) {
+            m3_mulv(p + 3 * k, R, me->vertices + 3 * v);
+            v3_add(p + 3 * k, p + 3 * k, t);
+        }
+    }
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int j = 0; j < k; j++) box_add(lo, hi, p + 3 * j);
+    v3_add(rd->center, lo, hi);
+    v3_scale(rd->center, rd->center, 0.5);
+    rd->def.distance = rd->fixed_distance;
+    fit_view(p, k, r, rd->box, 1, rd->center, &rd->def.distance);
+    free(p);
+}
+
+/* camera matrices: named views aim at rd->center, follow at the midpoint of the trochlea
+ * and DRUJ world positions, custom at the def's target */
 static void camera_set(Renderer *rd, const double troch[3], const double druj[3]) {
     const RenderDef *r = &rd->def;
-    double eye[3], target[3], up[3] = {0, 1, 0};
+    double eye[3], target[3], up[3], back[3];
     v3_copy(target, rd->center);
-    switch (r->view) {
-    case VIEW_FRONT:
-        v3_set(eye, target[0] + r->distance, target[1], target[2]);
-        break;
-    case VIEW_TOP:
-        v3_set(eye, target[0], target[1] + r->distance, target[2]);
-        v3_set(up, 1, 0, 0);
-        break;
-    case VIEW_FOLLOW:
+    view_dirs(r->view, back, up);
+    if (r->view == VIEW_FOLLOW) {
         v3_add(target, troch, druj);
         v3_scale(target, target, 0.5);
-        v3_set(eye, target[0], target[1], target[2] + r->distance);
-        break;
-    case VIEW_CUSTOM:
+    }
+    v3_madd(eye, target, back, r->distance);
+    if (r->view == VIEW_CUSTOM) {
         v3_copy(eye, r->eye);
         v3_copy(target, r->target);
         v3_copy(up, r->up);
-        break;
-    case VIEW_SIDE:
-    default:
-        v3_set(eye, target[0], target[1], target[2] + r->distance);
-        break;
     }
     double dist = v3_dist(eye, target);
     double n = fmax(0.002, 0.02 * dist), f = 4.0 * dist + 3.0;
@@ -373,6 +597,12 @@ static void camera_set(Renderer *rd, const double troch[3], const double druj[3]
 }
 
 void render_view_target(const Renderer *rd, double target[3]) { v3_copy(target, rd->center); }
+
+void render_frame_box(const Renderer *rd, int box[4], int *band_top, int *band_bottom) {
+    for (int k = 0; k < 4; k++) box[k] = rd->box[k];
+    if (band_top) *band_top = rd->band_top;
+    if (band_bottom) *band_bottom = rd->band_bottom;
+}
 
 int render_project(const Renderer *rd, const double world[3], double *px, double *py) {
     double e[4], c[4];
@@ -487,7 +717,7 @@ static GLuint compile_cone(void) {
 /* deletes the display lists and the context */
 static void release_gl(Renderer *rd) {
     if (!rd->ctx) return;
-    if (OSMesaMakeCurrent(rd->ctx, rd->pixels, GL_UNSIGNED_BYTE, rd->width, rd->height)) {
+    if (OSMesaMakeCurrent(rd->ctx, rd->glbuf, GL_UNSIGNED_BYTE, rd->gl_w, rd->gl_h)) {
         for (int i = 0; i < ELBOW_MAX_BODIES; i++)
             if (rd->body_list[i]) glDeleteLists(rd->body_list[i], 1);
         if (rd->tube_list) glDeleteLists(rd->tube_list, 1);
@@ -502,15 +732,16 @@ static void release_gl(Renderer *rd) {
 void render_destroy(Renderer *rd) {
     if (!rd) return;
     release_gl(rd);
+    if (rd->glbuf != rd->pixels) free(rd->glbuf);
     free(rd->pixels);
     free(rd);
 }
 
 /* makes the renderer's context current and the buffer top row first */
 static int make_current(Renderer *rd, ElbowError *err) {
-    if (!OSMesaMakeCurrent(rd->ctx, rd->pixels, GL_UNSIGNED_BYTE, rd->width, rd->height))
+    if (!OSMesaMakeCurrent(rd->ctx, rd->glbuf, GL_UNSIGNED_BYTE, rd->gl_w, rd->gl_h))
         return elbow_fail(err, ELBOW_EXIT_RENDER, "render: OSMesaMakeCurrent failed for a %dx%d frame",
-                          rd->width, rd->height);
+                          rd->gl_w, rd->gl_h);
     OSMesaPixelStore(OSMESA_Y_UP, 0);
     return 0;
 }
@@ -523,13 +754,30 @@ Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err
         return NULL;
     }
     rd->def = *r;
-    if (r->view != VIEW_CUSTOM && r->distance == 0.0) rd->def.distance = render_fit_distance(m, r);
+    rd->fixed_distance = r->distance;
     rd->model = m;
     rd->width = r->width;
     rd->height = r->height;
     rd->pixels = calloc((size_t)r->width * (size_t)r->height, 4);
     if (!rd->pixels) {
         elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory for a %dx%d frame", r->width, r->height);
+        render_destroy(rd);
+        return NULL;
+    }
+    /* anti-aliasing: supersampling, GL draws ss x ss samples per pixel into glbuf, which
+     * downsample() box-filters into the frame (measured faster on llvmpipe than a 4x
+     * multisampled framebuffer resolved by glBlitFramebuffer: README, Frames). The factor is
+     * capped so that the GL buffer stays within 16384 px a side and 64 Mpx. */
+    int want = r->antialias > 1 ? r->antialias : 1;
+    rd->ss = 1;
+    while (rd->ss < want && (long long)(rd->ss + 1) * r->width <= 16384 && (long long)(rd->ss + 1) * r->height <= 16384 &&
+           (long long)(rd->ss + 1) * (rd->ss + 1) * r->width * r->height <= (64LL << 20))
+        rd->ss++;
+    rd->gl_w = rd->ss * r->width;
+    rd->gl_h = rd->ss * r->height;
+    rd->glbuf = rd->ss > 1 ? malloc((size_t)rd->gl_w * (size_t)rd->gl_h * 4) : rd->pixels;
+    if (!rd->glbuf) {
+        elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory for a %dx%d supersampled frame", rd->gl_w, rd->gl_h);
         render_destroy(rd);
         return NULL;
     }
@@ -565,15 +813,18 @@ Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err
         render_destroy(rd);
         return NULL;
     }
-    /* named views aim at the centre of the arm's range of motion; the ground grid lies 2 cm
-     * below its lowest point (45 cm below the trochlea without meshes) */
-    double lo[3], hi[3], troch[3], druj[3];
-    int meshed = arm_bounds(m, lo, hi, NULL);
-    v3_add(rd->center, lo, hi);
-    v3_scale(rd->center, rd->center, 0.5);
+    /* named views frame the arm's range of motion in rd->box; the ground grid lies 2 cm below
+     * its lowest point (45 cm below the trochlea without meshes) */
+    layout_frame(m, r, &rd->band_top, &rd->band_bottom, rd->box);
+    if (r->view != VIEW_CUSTOM) frame_view(m, r, rd->center, &rd->def.distance);
+    double troch[3], druj[3], *pts = NULL;
+    int meshed = 0, npts = arm_samples(m, 0, &pts, &meshed);
+    double low = INFINITY;
+    for (int k = 0; k < npts; k++) low = fmin(low, pts[3 * k + 1]);
+    free(pts);
     humerus_placed(m, m->elbow.trochlea, troch);
     humerus_placed(m, m->elbow.druj, druj);
-    rd->grid_y = meshed ? lo[1] - 0.02 : troch[1] - 0.45;
+    rd->grid_y = (meshed && isfinite(low)) ? low - 0.02 : troch[1] - 0.45;
     camera_set(rd, troch, druj);
     return rd;
 }
@@ -628,14 +879,6 @@ static void draw_sphere(const Renderer *rd, const double c[3], double r) {
 /* the drawn path of muscle i: its active points with each wrap arc sampled (path.h) */
 static int muscle_polyline(const SimState *s, int i, double (*out)[3], int max) {
     return path_polyline(s, i, out, max);
-}
-
-/* relaxed blue -> active red, like OpenSim's activation colouring */
-static void activation_color(double a, double c[3]) {
-    static const double relaxed[3] = {0.10, 0.22, 0.85}, active[3] = {0.88, 0.08, 0.06};
-    if (!(a > 0.0)) a = 0.0; /* NaN too */
-    if (a > 1.0) a = 1.0;
-    for (int k = 0; k < 3; k++) c[k] = relaxed[k] + a * (active[k] - relaxed[k]);
 }
 
 /* the tension [N] that draws the full muscle_width_by_force radius (100 N if unknown) */
@@ -720,12 +963,12 @@ static void draw_muscles(const Renderer *rd, const ElbowModel *m, const SimState
         int n = muscle_polyline(s, i, pts, RENDER_MAX_POLYLINE), finite = n >= 2;
         for (int k = 0; k < n && finite; k++) finite = finite3(pts[k]);
         if (!finite) continue;
-        double r = RENDER_MUSCLE_RADIUS;
+        double r = rd->def.muscle_radius;
         if (rd->def.muscle_width_by_force) {
             double f = ms->tension / muscle_max_force(&m->muscles[i]);
             if (!(f > 0.0)) f = 0.0;
             if (f > 1.5) f = 1.5;
-            r *= 0.5 + 1.5 * sqrt(f); /* 2 mm slack, 8 mm at max force, 9.3 mm at most */
+            r *= 0.5 + 1.5 * sqrt(f); /* half the radius slack, twice at max force, 2.3 x at most */
         }
         activation_color(ms->activation, col);
         glColor3dv(col);
@@ -734,11 +977,21 @@ static void draw_muscles(const Renderer *rd, const ElbowModel *m, const SimState
     glEnd();
 }
 
-/* each external load as an arrow from its point along its force, 1 cm/N up to 25 cm */
-static void draw_loads(const Renderer *rd, const ElbowModel *m, const SimState *s) {
+/* the force [N, world] load k applies at the state's time: the API override, else its profile
+ * (sim_load_at), so that a load acting from t = 0 shows in the first frame */
+static void load_now(const ElbowModel *m, const SimState *s, int k, double f[3]) {
+    if (s->load_override[k]) v3_copy(f, s->load_override_force[k]);
+    else sim_load_at(&m->loads[k], s->time, f);
+}
+
+/* each external load as an arrow from its point along its force, 1 cm/N up to 25 cm; the
+ * tips and magnitudes are kept for the labels (draw_load_labels) */
+static void draw_loads(Renderer *rd, const ElbowModel *m, const SimState *s) {
     glColor3d(0.10, 0.62, 0.18);
+    rd->nlabels = 0;
     for (int k = 0; k < m->nloads; k++) {
-        const double *f = s->load_force[k];
+        double f[3];
+        load_now(m, s, k, f);
         double mag = v3_norm(f), p[3], dir[3], q[3], tip[3];
         if (!(mag > 1e-9) || !isfinite(mag)) continue;
         sim_point_world(s, m->loads[k].body, m->loads[k].point, p);
@@ -749,7 +1002,87 @@ static void draw_loads(const Renderer *rd, const ElbowModel *m, const SimState *
         v3_madd(tip, p, dir, len);
         draw_along(rd->tube_list, p, q, 0.0025);
         draw_along(rd->cone_list, q, tip, fmax(0.006, 0.3 * head));
+        v3_copy(rd->label_at[rd->nlabels], tip);
+        rd->label_newton[rd->nlabels++] = mag;
     }
+}
+
+/* the magnitude of each drawn load, "12.3 N", beside its arrow tip */
+static void draw_load_labels(const Renderer *rd) {
+    int sc = overlay_scale(rd->height);
+    const unsigned char ink[3] = {10, 90, 25};
+    unsigned char halo[3];
+    for (int k = 0; k < 3; k++) halo[k] = (unsigned char)lround(255.0 * rd->def.background[k]);
+    for (int k = 0; k < rd->nlabels; k++) {
+        double px, py;
+        if (!render_project(rd, rd->label_at[k], &px, &py)) continue;
+        char text[32];
+        double f = rd->label_newton[k];
+        snprintf(text, sizeof text, f < 9.95 ? "%.1f N" : "%.0f N", f);
+        int x = (int)lround(px) + 5 * sc, y = (int)lround(py) - (FONT_ROWS * sc) / 2;
+        int w = (int)strlen(text) * 6 * sc;
+        if (x + w > rd->width - 2 * sc) x = (int)lround(px) - 5 * sc - w; /* left of the tip near the edge */
+        draw_text(rd->pixels, rd->width, rd->height, x, y, sc, text, ink, halo);
+    }
+}
+
+/* every muscle's wrap surfaces, translucent: a cylinder 4 radii long (at least 3 cm) about
+ * its axis through its centre, or the sphere */
+static void draw_wraps(const Renderer *rd, const ElbowModel *m, const SimState *s) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glColor4d(0.30, 0.62, 0.92, 0.40);
+    for (int i = 0; i < m->nmuscles; i++)
+        for (int w = 0; w < m->muscles[i].nwraps; w++) {
+            const WrapDef *wd = &m->muscles[i].wraps[w];
+            double c[3], R[9], t[3], ax[3], a[3], b[3];
+            sim_point_world(s, wd->body, wd->center, c);
+            if (!finite3(c)) continue;
+            if (wd->kind == WRAP_SPHERE) {
+                draw_sphere(rd, c, wd->radius);
+                continue;
+            }
+            sim_body_pose(s, wd->body, R, t);
+            m3_mulv(ax, R, wd->axis);
+            v3_normalize(ax);
+            double half = fmax(2.0 * wd->radius, 0.015);
+            v3_madd(a, c, ax, -half);
+            v3_madd(b, c, ax, half);
+            draw_along(rd->tube_list, a, b, wd->radius);
+        }
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+}
+
+/* every muscle's path points (origin, via points, insertion; conditional ones too) as small
+ * dark spheres, and the joint centres (trochlea, capitulum on the humerus, DRUJ on the ulna)
+ * as larger red ones, drawn over everything so that points inside a bone show */
+static void draw_marks(const Renderer *rd, const ElbowModel *m, const SimState *s) {
+    glDisable(GL_DEPTH_TEST);
+    if (rd->def.draw_points) {
+        double r = 1.35 * rd->def.muscle_radius;
+        glColor3d(0.12, 0.12, 0.12);
+        for (int i = 0; i < m->nmuscles; i++)
+            for (int k = 0; k < m->muscles[i].npoints; k++) {
+                const PathPointDef *pp = &m->muscles[i].points[k];
+                double w[3];
+                sim_point_world(s, pp->body, pp->point, w);
+                if (finite3(w)) draw_sphere(rd, w, r);
+            }
+    }
+    if (rd->def.draw_joints) {
+        const ElbowDef *d = &m->elbow;
+        double w[3];
+        glColor3d(0.85, 0.10, 0.25);
+        sim_point_world(s, d->humerus, d->trochlea, w);
+        draw_sphere(rd, w, 0.006);
+        sim_point_world(s, d->humerus, d->capitulum, w);
+        draw_sphere(rd, w, 0.006);
+        sim_point_world(s, d->ulna, d->druj, w);
+        draw_sphere(rd, w, 0.006);
+    }
+    glEnable(GL_DEPTH_TEST);
 }
 
 /* the flexion and pronation axes in the current pose */
@@ -832,18 +1165,76 @@ static double tidy_deg(double rad) {
     return fabs(d) < 0.05 ? 0.0 : d;
 }
 
-/* time and angles in the top-left corner */
-static void draw_overlay(Renderer *rd, const SimState *s) {
+/* fills the rectangle [x0, x1) x [y0, y1) of the frame with colour c (clipped) */
+static void fill_rect(Renderer *rd, int x0, int y0, int x1, int y1, const unsigned char c[3]) {
+    for (int y = y0 > 0 ? y0 : 0; y < y1 && y < rd->height; y++)
+        for (int x = x0 > 0 ? x0 : 0; x < x1 && x < rd->width; x++) {
+            unsigned char *p = rd->pixels + ((size_t)y * (size_t)rd->width + (size_t)x) * 4;
+            p[0] = c[0];
+            p[1] = c[1];
+            p[2] = c[2];
+        }
+}
+
+/* The overlay, written into the frame after anti-aliasing: the time and angles in the top
+ * band, left; when muscles are drawn, the activation colour bar in the bottom band, right:
+ * "activation 0 [viridis ramp] 1"; and the load labels. Named views keep the arm out of both
+ * bands (layout_frame). */
+static void draw_overlay(Renderer *rd, const ElbowModel *m, const SimState *s) {
     char text[160];
     snprintf(text, sizeof text, "t=%.3f s  flex %.1f deg  pro %.1f deg", s->time + 0.0, tidy_deg(s->flexion),
              tidy_deg(s->pronation));
     const double *bg = rd->def.background;
     double lum = 0.3 * bg[0] + 0.59 * bg[1] + 0.11 * bg[2];
     const unsigned char dark[3] = {20, 20, 20}, light[3] = {240, 240, 240};
+    const unsigned char *ink = lum > 0.5 ? dark : light;
     unsigned char bgc[3];
     for (int k = 0; k < 3; k++) bgc[k] = (unsigned char)lround(255.0 * bg[k]);
-    int scale = rd->height / 240 > 1 ? rd->height / 240 : 1;
-    draw_text(rd->pixels, rd->width, rd->height, 4 * scale, 4 * scale, scale, text, lum > 0.5 ? dark : light, bgc);
+    int sc = overlay_scale(rd->height);
+    draw_text(rd->pixels, rd->width, rd->height, 4 * sc, 2 * sc, sc, text, ink, bgc);
+    if (rd->band_bottom > 0 && rd->def.draw_muscles && m->nmuscles > 0) {
+        int cw = 6 * sc, bar_w = 64 * sc, bar_h = 5 * sc;
+        int y_text = rd->height - rd->band_bottom + 2 * sc;
+        int x1 = rd->width - 4 * sc - cw;   /* "1" */
+        int bx1 = x1 - 2 * sc, bx0 = bx1 - bar_w; /* the ramp */
+        int x0 = bx0 - 2 * sc - cw;          /* "0" */
+        int xl = x0 - 11 * cw;               /* "activation " */
+        draw_text(rd->pixels, rd->width, rd->height, xl, y_text, sc, "activation", ink, bgc);
+        draw_text(rd->pixels, rd->width, rd->height, x0, y_text, sc, "0", ink, bgc);
+        draw_text(rd->pixels, rd->width, rd->height, x1, y_text, sc, "1", ink, bgc);
+        int by0 = y_text + sc, by1 = by0 + bar_h;
+        fill_rect(rd, bx0 - 1, by0 - 1, bx1 + 1, by1 + 1, ink); /* frame */
+        for (int x = bx0; x < bx1; x++) {
+            double c[3];
+            activation_color((x - bx0 + 0.5) / bar_w, c);
+            unsigned char uc[3] = {(unsigned char)lround(255.0 * c[0]), (unsigned char)lround(255.0 * c[1]),
+                                   (unsigned char)lround(255.0 * c[2])};
+            fill_rect(rd, x, by0, x + 1, by1, uc);
+        }
+    }
+}
+
+/* box filter of the ss x ss supersampled GL buffer into the frame (rounded mean per channel) */
+static void downsample(Renderer *rd) {
+    const int f = rd->ss, W = rd->width, H = rd->height, GW = rd->gl_w;
+    const unsigned n = (unsigned)(f * f);
+    for (int y = 0; y < H; y++) {
+        unsigned char *dst = rd->pixels + (size_t)y * W * 4;
+        for (int x = 0; x < W; x++) {
+            unsigned acc[3] = {n / 2, n / 2, n / 2};
+            for (int j = 0; j < f; j++) {
+                const unsigned char *src = rd->glbuf + ((size_t)(y * f + j) * GW + (size_t)x * f) * 4;
+                for (int i = 0; i < f; i++, src += 4) {
+                    acc[0] += src[0];
+                    acc[1] += src[1];
+                    acc[2] += src[2];
+                }
+            }
+            dst[4 * x] = (unsigned char)(acc[0] / n);
+            dst[4 * x + 1] = (unsigned char)(acc[1] / n);
+            dst[4 * x + 2] = (unsigned char)(acc[2] / n);
+        }
+    }
 }
 
 int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError *err) {
@@ -856,11 +1247,14 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
     double troch[3], druj[3];
     sim_point_world(s, d->humerus, d->trochlea, troch);
     sim_point_world(s, d->ulna, d->druj, druj);
+    if (rd->def.framing == FRAMING_POSE && rd->def.view != VIEW_FOLLOW && rd->def.view != VIEW_CUSTOM)
+        frame_pose(rd, m, s);
     camera_set(rd, troch, druj);
     const RenderDef *r = &rd->def;
 
     /* frame setup */
-    glViewport(0, 0, rd->width, rd->height);
+    glViewport(0, 0, rd->gl_w, rd->gl_h);
+    glLineWidth((GLfloat)rd->ss);
     glClearColor((GLclampf)r->background[0], (GLclampf)r->background[1], (GLclampf)r->background[2], 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -900,17 +1294,22 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
     /* muscles, then loads and axes (unit shapes, drawn two-sided) */
     if (r->draw_muscles && m->nmuscles > 0 && s->muscle) draw_muscles(rd, m, s);
     glDisable(GL_CULL_FACE);
+    rd->nlabels = 0;
     if (r->draw_loads) draw_loads(rd, m, s);
     if (r->draw_axes) draw_axes(rd, m, s);
+    if (r->draw_wraps) draw_wraps(rd, m, s);
+    if (r->draw_points || r->draw_joints) draw_marks(rd, m, s);
 
     glFinish();
     GLenum ge = glGetError();
     if (ge != GL_NO_ERROR)
         return elbow_fail(err, ELBOW_EXIT_RENDER, "render: GL error 0x%04x while drawing t = %g s", (unsigned)ge, s->time);
+    if (rd->ss > 1) downsample(rd);
     /* opaque frame whatever GL left in alpha */
     size_t npx = (size_t)rd->width * (size_t)rd->height;
     for (size_t k = 0; k < npx; k++) rd->pixels[4 * k + 3] = 255;
-    if (r->draw_overlay) draw_overlay(rd, s);
+    if (r->draw_loads) draw_load_labels(rd);
+    if (r->draw_overlay) draw_overlay(rd, m, s);
     return 0;
 }
 

@@ -3,21 +3,29 @@
  * changes them; it is the only module that includes GL/OSMesa headers).
  *
  * What a frame shows (RenderDef switches): the bones as lit, smooth-shaded meshes in their
- * BodyDef colour; muscles as tubes along their path, coloured by activation from blue
- * (0, relaxed) to red (1, fully active) like OpenSim, thicker with tension when
- * muscle_width_by_force; external loads as green arrows at their application point along the
- * force (1 cm per N, at most 25 cm); optionally the flexion axis (through the trochlea,
- * orange) and the pronation axis (capitulum -> DRUJ, purple), a ground grid below the arm,
- * and a text overlay "t=1.234 s  flex 90.0 deg  pro 0.0 deg" in the top-left corner.
+ * BodyDef colour; muscles as tubes of radius r->muscle_radius along their path, coloured by
+ * activation with viridis (matplotlib's perceptually uniform map: 0 dark purple, 1 yellow),
+ * thicker with tension when muscle_width_by_force; external loads as green arrows at their
+ * application point along the force in effect at the state's time (1 cm per N, at most 25 cm),
+ * each labelled with its magnitude ("15 N"); optionally the flexion axis (through the trochlea,
+ * orange) and the pronation axis (capitulum -> DRUJ, purple), a ground grid below the arm, the
+ * muscles' wrap surfaces (translucent blue), path points (dark grey) and the joint centres
+ * (trochlea, capitulum, DRUJ; red), the last two drawn over everything. The overlay: the text
+ * "t=1.234 s  flex 90.0 deg  pro 0.0 deg" in a band along the top and, with muscles, the colour
+ * bar "activation 0 [ramp] 1" in a band along the bottom (render_frame_box).
  *
- * Cameras (world frame: x anterior, y up, z lateral). Named views look at the centre of the
- * arm's world bounding box over its whole range of motion (flexion and pronation limits, from
- * the meshes; without meshes 5 cm below the trochlea), from r->distance: VIEW_SIDE from
- * lateral (+z, up +y), VIEW_FRONT from anterior (+x, up +y), VIEW_TOP from above (+y, up +x);
- * VIEW_FOLLOW looks from lateral at the midpoint of trochlea and DRUJ, so the forearm stays
- * centred; VIEW_CUSTOM uses r->eye, r->target, r->up. Vertical field of view r->fov_deg.
- * render_fit_distance() gives the distance at which a named view shows all of that box;
- * r->distance = 0 uses it.
+ * Anti-aliasing: r->antialias = f > 1 draws f x f samples per pixel (supersampling, box
+ * filtered); the overlay is written after, at the frame's resolution.
+ *
+ * Cameras (world frame: x anterior, y up, z lateral). VIEW_SIDE looks from lateral (+z, up +y),
+ * VIEW_FRONT from anterior (+x, up +y), VIEW_TOP from above (+y, up +x): with FRAMING_RANGE the
+ * target and distance are fitted once so that the arm over its whole range of motion (flexion
+ * and pronation limits, from the meshes; without meshes 5 cm below the trochlea) fills the
+ * frame box, centred; with FRAMING_POSE they are refitted to each frame's pose. VIEW_FOLLOW
+ * looks from lateral at the midpoint of trochlea and DRUJ, so the forearm stays centred, from
+ * the distance that keeps the whole range of motion in the box; VIEW_CUSTOM uses r->eye,
+ * r->target, r->up. Vertical field of view r->fov_deg. r->distance > 0 fixes the distance of
+ * the named views (the target is still fitted); 0 fits it too.
  *
  * Determinism: the same model, state and RenderDef give byte-identical pixels and PNG files
  * (llvmpipe rasterises deterministically; the PNG carries no time stamp).
@@ -54,12 +62,15 @@ int render_write_png(const Renderer *rd, const char *path, ElbowError *err);
  * pixel (i, j) covers [i, i+1) x [j, j+1)); returns 0 if the point is behind the camera */
 int render_project(const Renderer *rd, const double world[3], double *px, double *py);
 void render_destroy(Renderer *rd);
+/* the region named views frame the arm in, box = x0, y0, x1, y1 [px] (x right, y down), and
+ * the heights [px] of the overlay bands above it (text) and below it (activation colour bar;
+ * 0 without muscles); either pointer may be NULL */
+void render_frame_box(const Renderer *rd, int box[4], int *band_top, int *band_bottom);
 /* the world point [m] the named views aim at (see the camera notes above) */
 void render_view_target(const Renderer *rd, double target[3]);
-/* camera distance [m] at which r's named view (width, height, fov_deg, view) shows the arm's
- * whole range of motion with a 5% margin (shipped meshes at 640x480, 35 deg: side 1.44 m,
- * front 1.61, top 1.20, follow 1.45); VIEW_FOLLOW allows for the moving centre;
- * VIEW_CUSTOM: as VIEW_SIDE */
+/* camera distance [m] at which r's named view (width, height, fov_deg, view, overlay bands)
+ * fits the arm's whole range of motion into the frame box (range framing); VIEW_FOLLOW allows
+ * for the moving centre; VIEW_CUSTOM: as VIEW_SIDE */
 double render_fit_distance(const ElbowModel *m, const RenderDef *r);
 
 /* if ffmpeg is on PATH, assembles <frames_dir>/frame_%06d.png (numbering from the lowest

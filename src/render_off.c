@@ -51,6 +51,12 @@ int render_project(const Renderer *rd, const double world[3], double *px, double
 
 void render_destroy(Renderer *rd) { (void)rd; }
 
+void render_frame_box(const Renderer *rd, int box[4], int *band_top, int *band_bottom) {
+    (void)rd;
+    box[0] = box[1] = box[2] = box[3] = 0;
+    if (band_top) *band_top = 0;
+    if (band_bottom) *band_bottom = 0;
+}
 void render_view_target(const Renderer *rd, double target[3]) {
     (void)rd;
     target[0] = target[1] = target[2] = 0.0;

@@ -21,6 +21,7 @@ const char *const humeroulnar_names[HUMEROULNAR_COUNT] = {"ball_amotor", "hinge"
 const char *const load_profile_names[LOAD_PROFILE_COUNT] = {"constant", "step", "ramp", "table"};
 const char *const coordinate_names[COORDINATE_COUNT] = {"flexion", "pronation"};
 const char *const camera_view_names[CAMERA_VIEW_COUNT] = {"front", "side", "top", "follow", "custom"};
+const char *const framing_names[FRAMING_COUNT] = {"range", "pose"};
 
 #define DEG (ELBOW_PI / 180.0) /* deg -> rad, exactly as DEG2RAD */
 #define MV 0.001               /* mV -> V */
@@ -273,7 +274,10 @@ static const SchemaKey draw_keys[] = {
     BOOL(RenderDef, "loads", draw_loads, 1, "load arrows"),
     BOOL(RenderDef, "axes", draw_axes, 0, "joint axes"),
     BOOL(RenderDef, "grid", draw_grid, 0, "ground grid"),
-    BOOL(RenderDef, "overlay", draw_overlay, 1, "time and angle text"),
+    BOOL(RenderDef, "overlay", draw_overlay, 1, "time and angle text, activation colour bar"),
+    BOOL(RenderDef, "wraps", draw_wraps, 0, "muscle wrap surfaces (translucent)"),
+    BOOL(RenderDef, "points", draw_points, 0, "muscle attachment and via points (drawn on top)"),
+    BOOL(RenderDef, "joints", draw_joints, 0, "joint centres: trochlea, capitulum, DRUJ (drawn on top)"),
 };
 static const SchemaSection draw_schema = {"render.draw", draw_keys, N_(draw_keys), "what to draw"};
 
@@ -283,12 +287,15 @@ static const SchemaKey render_keys[] = {
     INT(RenderDef, "height", height, "px", 480, 16, 8192, 0, "frame height"),
     NUM(RenderDef, "fps", fps, "frames per simulated second", 1, 30, 0, 1000, LO, "frame rate"),
     ENUM(RenderDef, "view", view, camera_view_names, CAMERA_VIEW_COUNT, VIEW_SIDE, 0, "named camera (custom when camera is given)"),
+    ENUM(RenderDef, "framing", framing, framing_names, FRAMING_COUNT, FRAMING_POSE, 0, "named views (front, side, top) frame the whole range of motion (fixed camera) or each frame's pose (the arm fills the frame)"),
     SEC(RenderDef, "camera", 0, &camera_schema, 0, "custom camera"),
     NUM(RenderDef, "fov_deg", fov_deg, "deg", 1, 35, 1, 170, LO | HI, "vertical field of view"),
-    NUM(RenderDef, "distance", distance, "m", 1, 0, 0, 100, 0, "camera distance of the named views; 0 = fit the arm's whole range of motion"),
+    NUM(RenderDef, "distance", distance, "m", 1, 0, 0, 100, 0, "camera distance of the named views; 0 = fit the arm (see framing)"),
     VEC(RenderDef, "background", background, 3, "", 1, 0, 1, 0, "background colour", 1, 1, 1),
     SEC(RenderDef, "draw", 0, &draw_schema, 0, "what to draw"),
     BOOL(RenderDef, "muscle_width_by_force", muscle_width_by_force, 0, "tube radius grows with tension"),
+    NUM(RenderDef, "muscle_radius", muscle_radius, "m", 1, 0.005, 0.0005, 0.05, 0, "muscle tube radius (at zero tension with muscle_width_by_force)"),
+    INT(RenderDef, "antialias", antialias, "", 2, 1, 4, 0, "supersampling factor per axis: 1 = off, 2 = 4 samples per pixel"),
     BOOL(RenderDef, "video", video, 0, "also --video: frames.mp4 with ffmpeg"),
 };
 SECTION(scene_render_schema, "render", render_keys, "offscreen frames (OSMesa)");

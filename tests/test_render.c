@@ -136,6 +136,9 @@ static RenderDef test_def(void) {
     v3_set(r.background, 1, 1, 1);
     r.draw_muscles = 1;
     r.draw_loads = 1;
+    r.muscle_radius = 0.004;
+    r.antialias = 1; /* exact pixels; test_antialias turns it on */
+    r.framing = FRAMING_RANGE;
     return r;
 }
 
@@ -330,7 +333,8 @@ static int row_width(const Renderer *rd, int x, int y, int half) {
     return n;
 }
 
-/* activation 1 is drawn red, 0 blue; with muscle_width_by_force the tube thickens with tension */
+/* activation 1 is drawn viridis yellow, 0 viridis dark purple; with muscle_width_by_force the
+ * tube thickens with tension */
 static int test_muscle_activation_colour(void) {
     ENSURE(setup() == 0);
     ElbowError err = {0};
@@ -349,13 +353,19 @@ static int test_muscle_activation_colour(void) {
     const unsigned char *p = pixel(rd, 0, 0);
     int on = pixel_of(rd, mid, &x, &y);
     if (on) p = pixel(rd, x, y);
-    int red = on && p[0] > 120 && p[0] > 3 * p[1] && p[0] > 3 * p[2];
+    int red = on && p[0] > 120 && p[1] > 100 && p[2] < p[1] / 2; /* yellow (253, 231, 37) shaded */
     if (!red) fprintf(stderr, "  active muscle pixel %d %d %d\n", p[0], p[1], p[2]);
     ms.activation = 0.0;
     int rc2 = render_draw(rd, &g_model, s, &err);
     p = pixel(rd, x, y);
-    int blue = p[2] > 120 && p[2] > 2 * p[0] && p[2] > 2 * p[1];
+    int blue = p[2] > 30 && p[0] > 2 * p[1] + 10 && p[2] > 2 * p[1] + 10 && p[0] < 150; /* purple (68, 1, 84) shaded */
     if (!blue) fprintf(stderr, "  relaxed muscle pixel %d %d %d\n", p[0], p[1], p[2]);
+    /* half way: viridis teal (33, 145, 140), green the largest channel */
+    ms.activation = 0.5;
+    int rc_mid = render_draw(rd, &g_model, s, &err);
+    p = pixel(rd, x, y);
+    int teal = rc_mid == 0 && p[1] > p[0] + 40 && p[1] >= p[2];
+    if (!teal) fprintf(stderr, "  half-active muscle pixel %d %d %d\n", p[0], p[1], p[2]);
     /* muscle off: the same pixel is the humerus or background */
     RenderDef off = def;
     off.draw_muscles = 0;
@@ -381,54 +391,86 @@ static int test_muscle_activation_colour(void) {
     ENSURE(on);
     ENSURE(red);
     ENSURE(blue);
+    ENSURE(teal);
     ENSURE(hidden);
     ENSURE(w_slack >= 2);
     ENSURE(w_full > 2 * w_slack);
     return 0;
 }
 
-/* an external load is a green arrow from its point along the force; none when draw_loads = 0 */
+/* label ink pixels (dark green, 10 90 25) in the rectangle */
+static int label_pixels(const Renderer *rd, int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0 < 0 ? 0 : y0; y < y1 && y < render_height(rd); y++)
+        for (int x = x0 < 0 ? 0 : x0; x < x1 && x < render_width(rd); x++) {
+            const unsigned char *p = pixel(rd, x, y);
+            n += p[0] == 10 && p[1] == 90 && p[2] == 25;
+        }
+    return n;
+}
+
+/* an external load acting from t = 0 is a green arrow from its point along the force in the
+ * first frame (a fresh state, before any step), labelled with its magnitude in N beside the
+ * tip; none when draw_loads = 0; a load starting later has no arrow at t = 0 */
 static int test_load_arrow(void) {
     ENSURE(setup() == 0);
     ElbowError err = {0};
     RenderDef def = test_def();
-    Renderer *rd = render_create(&g_model, &def, &err);
-    ENSURE(rd != NULL);
-    SimState *s = make_state(90, 0);
-    ENSURE(s != NULL);
     int hand = model_find_body(&g_model, "hand");
     ENSURE(hand >= 0);
     g_model.nloads = 1;
     memset(&g_model.loads[0], 0, sizeof g_model.loads[0]);
     g_model.loads[0].body = hand;
     v3_set(g_model.loads[0].point, 0, -0.30, 0.004);
-    v3_set(s->load_force[0], 0, -15, 0); /* 15 cm arrow */
-    double p[3], q[3], beyond[3];
+    v3_set(g_model.loads[0].force, 0, -15, 0); /* 15 cm arrow */
+    g_model.loads[0].profile = LOAD_CONSTANT;
+    g_model.loads[0].start = 0.0;
+    g_model.loads[0].end = INFINITY;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    SimState *s = make_state(90, 0);
+    ENSURE(s != NULL);
+    ENSURE(s->time == 0.0);
+    double p[3], q[3], beyond[3], tip[3];
     world_of(s, hand, 0, -0.30, 0.004, p);
     v3_copy(q, p);
     q[1] -= 0.08;
     v3_copy(beyond, p);
     beyond[1] -= 0.20;
-    int x, y, xb, yb;
+    v3_copy(tip, p);
+    tip[1] -= 0.15;
+    int x, y, xb, yb, xt, yt;
     int rc = render_draw(rd, &g_model, s, &err);
-    int on = pixel_of(rd, q, &x, &y) && pixel_of(rd, beyond, &xb, &yb);
+    int on = pixel_of(rd, q, &x, &y) && pixel_of(rd, beyond, &xb, &yb) && pixel_of(rd, tip, &xt, &yt);
     const unsigned char *c = pixel(rd, x, y);
     int green = on && c[1] > 80 && c[1] > 2 * c[0] && c[1] > 2 * c[2];
     if (!green) fprintf(stderr, "  arrow pixel %d %d %d\n", c[0], c[1], c[2]);
     int past_tip = on && is_background(pixel(rd, xb, yb));
+    /* "15 N" beside the tip: label ink within 80 px of it */
+    int label = on ? label_pixels(rd, xt - 80, yt - 20, xt + 80, yt + 20) : 0;
     RenderDef off = def;
     off.draw_loads = 0;
     Renderer *rd_off = render_create(&g_model, &off, &err);
     int rc2 = rd_off ? render_draw(rd_off, &g_model, s, &err) : 1;
     int gone = rd_off && is_background(pixel(rd_off, x, y));
+    int no_label = rd_off && label_pixels(rd_off, 0, 0, render_width(rd_off), render_height(rd_off)) == 0;
+    /* a step load from t = 1 s: no arrow and no label at t = 0 */
+    g_model.loads[0].profile = LOAD_STEP;
+    g_model.loads[0].start = 1.0;
+    int rc3 = render_draw(rd, &g_model, s, &err);
+    int later = is_background(pixel(rd, x, y)) && label_pixels(rd, 0, 0, render_width(rd), render_height(rd)) == 0;
     g_model.nloads = 0;
     render_destroy(rd_off);
     render_destroy(rd);
     sim_destroy(s);
-    ENSURE(rc == 0 && rc2 == 0);
+    ENSURE(rc == 0 && rc2 == 0 && rc3 == 0);
     ENSURE(green);
     ENSURE(past_tip);
+    if (label < 20) fprintf(stderr, "  %d label pixels near the tip\n", label);
+    ENSURE(label >= 20);
     ENSURE(gone);
+    ENSURE(no_label);
+    ENSURE(later);
     return 0;
 }
 
@@ -761,7 +803,8 @@ static int test_video(void) {
 }
 
 /* the shipped scene (meshes, nine muscles with wrapping paths through path_polyline): relaxed
- * muscles are blue, fully active ones red, and nothing else on screen is */
+ * muscles are viridis dark purple, fully active ones viridis yellow, and nothing else on
+ * screen is */
 static int test_shipped_scene(void) {
     static ElbowModel m;
     if (access("scenes/elbow.yaml", R_OK) != 0) {
@@ -785,8 +828,8 @@ static int test_shipped_scene(void) {
         for (int y = 0; y < render_height(rd); y++)
             for (int x = 0; x < render_width(rd); x++) {
                 const unsigned char *p = pixel(rd, x, y);
-                counts[pass][0] += p[2] > 80 && p[2] > 2 * p[0] && p[2] > 2 * p[1];
-                counts[pass][1] += p[0] > 80 && p[0] > 2 * p[1] && p[0] > 2 * p[2];
+                counts[pass][0] += p[2] > 30 && p[0] > 2 * p[1] + 10 && p[2] > 2 * p[1] + 10;
+                counts[pass][1] += p[0] > 120 && p[1] > 100 && p[2] < p[1] / 2;
             }
     }
     render_destroy(rd);
@@ -797,6 +840,284 @@ static int test_shipped_scene(void) {
     return 0;
 }
 
+/* ---------------------------------------------------------------- issue 17 --- */
+
+static ElbowModel g_shipped;
+static int g_shipped_ready; /* 1 = loaded, -1 = failed or missing */
+
+/* the shipped scene (scenes/elbow.yaml, run from the source folder), loaded once; NULL if absent */
+static ElbowModel *shipped(void) {
+    if (!g_shipped_ready) {
+        g_shipped_ready = -1;
+        ElbowError err = {0};
+        if (access("scenes/elbow.yaml", R_OK) == 0 && run_load_model("scenes/elbow.yaml", NULL, 0, &g_shipped, &err) == 0)
+            g_shipped_ready = 1;
+        else if (err.code) fprintf(stderr, "  %s\n", err.msg);
+    }
+    return g_shipped_ready > 0 ? &g_shipped : NULL;
+}
+
+/* projected bounding box [px] of every mesh vertex of m in state s: x0, y0, x1, y1 (grown);
+ * returns 0 if a vertex is behind the camera */
+static int project_box(const Renderer *rd, const ElbowModel *m, const SimState *s, double b[4]) {
+    for (int i = 0; i < m->nbodies; i++)
+        for (int v = 0; v < m->meshes[i].nvertices; v++) {
+            double w[3], px, py;
+            sim_point_world(s, i, m->meshes[i].vertices + 3 * v, w);
+            if (!render_project(rd, w, &px, &py)) return 0;
+            b[0] = fmin(b[0], px);
+            b[1] = fmin(b[1], py);
+            b[2] = fmax(b[2], px);
+            b[3] = fmax(b[3], py);
+        }
+    return 1;
+}
+
+/* Auto-framing of the shipped arm, overlay on (text band on top, colour bar band below):
+ * range framing (side, front, top): over the range of motion (9 flexions x 3 pronations, the
+ * poses the renderer fits) every vertex lies inside the frame box, which has margins and lies
+ * between the bands, the arm spans the box in one direction (>= 95%) and is centred in it;
+ * pose framing: the same for one pose; and no overlay text pixel lands in the box */
+static int test_framing(void) {
+    ElbowModel *m = shipped();
+    if (!m) {
+        printf("  (scenes/elbow.yaml not found: skipped)\n");
+        return 0;
+    }
+    ElbowError err = {0};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s != NULL);
+    const CameraView views[3] = {VIEW_SIDE, VIEW_FRONT, VIEW_TOP};
+    for (int v = 0; v < 3; v++)
+        for (int framing = 0; framing < 2; framing++) {
+            RenderDef def = test_def();
+            def.view = views[v];
+            def.distance = 0;
+            def.draw_overlay = 1;
+            def.framing = framing ? FRAMING_POSE : FRAMING_RANGE;
+            Renderer *rd = render_create(m, &def, &err);
+            ENSURE(rd != NULL);
+            int box[4], top, bottom, W = render_width(rd), H = render_height(rd);
+            render_frame_box(rd, box, &top, &bottom);
+            ENSURE(top >= 20 && bottom >= 20); /* text band, colour bar band (muscles) */
+            ENSURE(box[0] >= 10 && box[2] <= W - 10 && box[1] >= top + 10 && box[3] <= H - bottom - 10);
+            double b[4] = {INFINITY, INFINITY, -INFINITY, -INFINITY};
+            if (framing) {
+                sim_set_coordinates(s, DEG2RAD(70), DEG2RAD(20), 0, 0);
+                ENSURE(render_draw(rd, m, s, &err) == 0);
+                ENSURE(project_box(rd, m, s, b));
+            } else {
+                ENSURE(render_draw(rd, m, s, &err) == 0);
+                const ElbowDef *d = &m->elbow;
+                for (int fi = 0; fi < 9; fi++)
+                    for (int pi = 0; pi < 3; pi++) {
+                        double pro = pi == 0 ? d->pronation_min : pi == 1 ? 0.0 : d->pronation_max;
+                        sim_set_coordinates(s, d->flexion_min + (d->flexion_max - d->flexion_min) * fi / 8.0, pro, 0, 0);
+                        ENSURE(project_box(rd, m, s, b));
+                    }
+            }
+            double bw = box[2] - box[0], bh = box[3] - box[1];
+            double fill = fmax((b[2] - b[0]) / bw, (b[3] - b[1]) / bh);
+            double cx = 0.5 * (b[0] + b[2]) - 0.5 * (box[0] + box[2]), cy = 0.5 * (b[1] + b[3]) - 0.5 * (box[1] + box[3]);
+            int inside = b[0] >= box[0] - 0.5 && b[2] <= box[2] + 0.5 && b[1] >= box[1] - 0.5 && b[3] <= box[3] + 0.5;
+            if (!inside || fill < 0.95 || fill > 1.0 + 1e-6 || fabs(cx) > 0.02 * bw || fabs(cy) > 0.02 * bh)
+                fprintf(stderr, "  view %d framing %d: arm box %.1f %.1f %.1f %.1f, frame box %d %d %d %d, fill %.3f\n",
+                        (int)views[v], framing, b[0], b[1], b[2], b[3], box[0], box[1], box[2], box[3], fill);
+            ENSURE(inside);
+            ENSURE(fill >= 0.95 && fill <= 1.0 + 1e-6);
+            ENSURE(fabs(cx) <= 0.02 * bw && fabs(cy) <= 0.02 * bh);
+            /* the overlay text (ink 20 20 20) is in the top band, none of it in the frame box */
+            int in_band = 0, in_box = 0;
+            for (int y = 0; y < H; y++)
+                for (int x = 0; x < W; x++) {
+                    const unsigned char *p = pixel(rd, x, y);
+                    if (p[0] != 20 || p[1] != 20 || p[2] != 20) continue;
+                    in_band += y < top;
+                    in_box += x >= box[0] && x < box[2] && y >= box[1] && y < box[3];
+                }
+            ENSURE(in_band > 200);
+            ENSURE(in_box == 0);
+            render_destroy(rd);
+        }
+    sim_destroy(s);
+    return 0;
+}
+
+/* mean absolute difference per channel of two RGBA frames of n pixels */
+static double frame_error(const unsigned char *a, const unsigned char *b, size_t n) {
+    double e = 0.0;
+    for (size_t k = 0; k < n; k++)
+        for (int c = 0; c < 3; c++) e += fabs((double)a[4 * k + c] - (double)b[4 * k + c]);
+    return e / (3.0 * (double)n);
+}
+
+/* Anti-aliasing reduces edge aliasing measurably: against a reference rendered at 4x the
+ * size and box-filtered down (16 samples a pixel), the 2x2-supersampled frame is at most 70%
+ * as far off as the aliased one (measured: 59%; coverage error of n samples ~ 1/sqrt(n)) */
+static int test_antialias(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    SimState *s = make_state(60, 30);
+    ENSURE(s != NULL);
+    RenderDef def = test_def();
+    Renderer *r1 = render_create(&g_model, &def, &err);
+    def.antialias = 2;
+    Renderer *r2 = render_create(&g_model, &def, &err);
+    RenderDef big = test_def();
+    big.width *= 4;
+    big.height *= 4;
+    Renderer *rr = render_create(&g_model, &big, &err);
+    ENSURE(r1 && r2 && rr);
+    ENSURE(render_draw(r1, &g_model, s, &err) == 0);
+    ENSURE(render_draw(r2, &g_model, s, &err) == 0);
+    ENSURE(render_draw(rr, &g_model, s, &err) == 0);
+    int W = render_width(r1), H = render_height(r1);
+    size_t n = (size_t)W * H;
+    unsigned char *ref = malloc(n * 4);
+    ENSURE(ref != NULL);
+    const unsigned char *R = render_pixels(rr);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            for (int c = 0; c < 4; c++) {
+                unsigned acc = 8;
+                for (int j = 0; j < 4; j++)
+                    for (int i = 0; i < 4; i++) acc += R[(((size_t)(4 * y + j)) * (size_t)(4 * W) + (size_t)(4 * x + i)) * 4 + c];
+                ref[4 * ((size_t)y * W + x) + c] = (unsigned char)(acc / 16);
+            }
+    double e1 = frame_error(render_pixels(r1), ref, n), e2 = frame_error(render_pixels(r2), ref, n);
+    printf("  mean |error| vs 16-sample reference: aliased %.4f, 2x2 supersampled %.4f\n", e1, e2);
+    free(ref);
+    render_destroy(r1);
+    render_destroy(r2);
+    render_destroy(rr);
+    sim_destroy(s);
+    ENSURE(e1 > 0.05);
+    ENSURE(e2 < 0.7 * e1);
+    return 0;
+}
+
+/* The activation colour bar: with muscles and the overlay, the bottom band holds a ramp from
+ * viridis(0) = (68, 1, 84) to viridis(1) = (253, 231, 37), brightening left to right, and the
+ * label "activation" in ink; without muscles there is no bottom band and no ramp */
+static int test_colorbar(void) {
+    ElbowModel *m = shipped();
+    if (!m) {
+        printf("  (scenes/elbow.yaml not found: skipped)\n");
+        return 0;
+    }
+    ElbowError err = {0};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s != NULL);
+    RenderDef def = test_def();
+    def.distance = 0;
+    def.draw_overlay = 1;
+    int found[2] = {0, 0}, ink[2] = {0, 0};
+    for (int pass = 0; pass < 2; pass++) {
+        int nm = m->nmuscles;
+        if (pass) m->nmuscles = 0;
+        Renderer *rd = render_create(m, &def, &err);
+        ENSURE(rd != NULL);
+        ENSURE(render_draw(rd, m, s, &err) == 0);
+        int box[4], top, bottom, W = render_width(rd), H = render_height(rd);
+        render_frame_box(rd, box, &top, &bottom);
+        if (pass) ENSURE(bottom == 0);
+        for (int y = box[3]; y < H; y++) {
+            for (int x = 0; x < W; x++) {
+                const unsigned char *p = pixel(rd, x, y);
+                ink[pass] += p[0] == 20 && p[1] == 20 && p[2] == 20;
+                if (abs(p[0] - 68) > 8 || abs(p[1] - 1) > 8 || abs(p[2] - 84) > 8) continue;
+                int k = x, monotone = 1, lum = -1;
+                while (k + 1 < W) {
+                    const unsigned char *q = pixel(rd, k + 1, y);
+                    if ((q[0] == 20 && q[1] == 20 && q[2] == 20) || is_background(q)) break;
+                    int l = 3 * q[0] + 6 * q[1] + q[2];
+                    if (l + 6 < lum) monotone = 0;
+                    lum = l > lum ? l : lum;
+                    k++;
+                }
+                const unsigned char *e = pixel(rd, k, y);
+                if (k - x >= 60 && monotone && abs(e[0] - 253) <= 8 && abs(e[1] - 231) <= 8 && abs(e[2] - 37) <= 8) found[pass]++;
+            }
+        }
+        render_destroy(rd);
+        m->nmuscles = nm;
+    }
+    sim_destroy(s);
+    ENSURE(found[0] >= 4); /* several rows of the ramp */
+    ENSURE(ink[0] > 100);  /* "activation 0 ... 1" */
+    ENSURE(found[1] == 0 && ink[1] == 0);
+    return 0;
+}
+
+/* render.draw.wraps, .points, .joints each add pixels; points and joints show even inside a
+ * bone (drawn on top); drawing never changes the state */
+static int test_draw_keys(void) {
+    ElbowModel *m = shipped();
+    if (!m) {
+        printf("  (scenes/elbow.yaml not found: skipped)\n");
+        return 0;
+    }
+    ElbowError err = {0};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s != NULL);
+    sim_set_coordinates(s, DEG2RAD(80), DEG2RAD(10), 0, 0);
+    RenderDef def = test_def();
+    def.distance = 0;
+    Renderer *base = render_create(m, &def, &err);
+    ENSURE(base != NULL);
+    SimState before = *s;
+    MuscleState *mbefore = malloc(sizeof *mbefore * (size_t)m->nmuscles);
+    ENSURE(mbefore != NULL);
+    memcpy(mbefore, s->muscle, sizeof *mbefore * (size_t)m->nmuscles);
+    ENSURE(render_draw(base, m, s, &err) == 0);
+    ENSURE(memcmp(&before, s, sizeof before) == 0);
+    ENSURE(memcmp(mbefore, s->muscle, sizeof *mbefore * (size_t)m->nmuscles) == 0);
+    free(mbefore);
+    int W = render_width(base), H = render_height(base);
+    for (int key = 0; key < 3; key++) {
+        RenderDef on = def;
+        if (key == 0) on.draw_wraps = 1;
+        if (key == 1) on.draw_points = 1;
+        if (key == 2) on.draw_joints = 1;
+        Renderer *rd = render_create(m, &on, &err);
+        ENSURE(rd != NULL);
+        ENSURE(render_draw(rd, m, s, &err) == 0);
+        ENSURE(memcmp(&before, s, sizeof before) == 0);
+        long changed = 0;
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++) changed += memcmp(pixel(rd, x, y), pixel(base, x, y), 3) != 0;
+        if (changed < 40) fprintf(stderr, "  draw key %d changed %ld pixels\n", key, changed);
+        ENSURE(changed >= 40);
+        if (key == 1) { /* the triceps' olecranon insertion and every other point: dark grey */
+            int dark = 0, npts = 0;
+            for (int i = 0; i < m->nmuscles; i++)
+                for (int k = 0; k < m->muscles[i].npoints; k++) {
+                    double w[3];
+                    int x, y;
+                    sim_point_world(s, m->muscles[i].points[k].body, m->muscles[i].points[k].point, w);
+                    if (!pixel_of(rd, w, &x, &y)) continue;
+                    const unsigned char *p = pixel(rd, x, y);
+                    npts++;
+                    dark += p[0] < 90 && p[1] < 90 && p[2] < 90 && abs(p[0] - p[2]) < 20;
+                }
+            ENSURE(npts > 10 && dark == npts);
+        }
+        if (key == 2) { /* the trochlea centre, inside the humerus: red */
+            double w[3];
+            int x, y;
+            sim_point_world(s, m->elbow.humerus, m->elbow.trochlea, w);
+            ENSURE(pixel_of(rd, w, &x, &y));
+            const unsigned char *p = pixel(rd, x, y);
+            ENSURE(p[0] > 100 && p[0] > 2 * p[1] && p[0] > 2 * p[2]);
+        }
+        render_destroy(rd);
+    }
+    render_destroy(base);
+    sim_destroy(s);
+    return 0;
+}
+
 TEST_MAIN(test_known_pose_pixels, test_flexion_moves_forearm_only, test_muscle_activation_colour,
           test_load_arrow, test_overlay, test_deterministic_frames, test_png, test_project,
-          test_check_def, test_video, test_shipped_scene)
+          test_check_def, test_video, test_shipped_scene, test_framing, test_antialias, test_colorbar,
+          test_draw_keys)
