@@ -30,11 +30,12 @@
  * right edge moves left for long labels (measured: 9.6 px per character of legend text,
  * plus ~100 px for the line sample, margins and box); longer labels are shortened */
 #define PANEL_X0 0.10
-#define PANEL_X1_MAX 0.71
+#define PANEL_X1_MAX 0.80
 #define PANEL_X1_MIN 0.55
 #define LEGEND_PX_PER_CHAR 9.6
 #define LEGEND_PX_FIXED 110.0
 #define LEGEND_MAX_CHARS 34
+#define LEGEND_GAP 0.012 /* between the axes and the legend, as a fraction of the figure width */
 
 static const int line_rgb[NLINE_COLOURS][3] = {
     {31, 119, 180},  /* blue */
@@ -333,6 +334,7 @@ typedef struct {
     int first_colour;/* line colour index of ser[0] */
     int symbols;     /* mark every point too (sweeps) */
     const char *empty_note; /* shown when no series has a finite point */
+    int no_legend;   /* the series are named in another panel's legend (same colours) */
 } Panel;
 
 typedef struct {
@@ -383,7 +385,11 @@ static void set_palette(void) {
 }
 
 static int line_colour(int i) { return COL_LINE0 + i % NLINE_COLOURS; }
+/* past the palette, lines repeat its colours with the next of PLplot's 8 line styles (1 solid,
+ * 2..8 dashed and dotted patterns): 80 series stay distinguishable */
 static int line_style(int i) { return 1 + (i / NLINE_COLOURS) % 8; }
+
+int plot_line_style(int i) { return i < 0 ? 1 : line_style(i); }
 
 /* PLplot opens its file by name and would follow a symlink planted there, so it writes into
  * a private folder nobody else can write (mkdtemp), and the finished PNG is renamed into
@@ -474,10 +480,11 @@ static void draw_series(const Series *s, int colour, int style, int symbol) {
     plwidth(1.0);
 }
 
-/* the legend right of the plot, its top level with the panel's top (vy1) */
-static void draw_legend(const Panel *p, double vy1) {
+/* the legend just right of the panel's axes (vx1, a small gap), its top level with the
+ * panel's top (vy1) */
+static void draw_legend(const Panel *p, double vx1, double vy1) {
     int n = p->nser;
-    if (n <= 0) return;
+    if (n <= 0 || p->no_legend) return;
     PLINT *opt = calloc((size_t)n, sizeof *opt), *tcol = calloc((size_t)n, sizeof *tcol),
           *lcol = calloc((size_t)n, sizeof *lcol), *lsty = calloc((size_t)n, sizeof *lsty),
           *snum = calloc((size_t)n, sizeof *snum);
@@ -502,8 +509,8 @@ static void draw_legend(const Panel *p, double vy1) {
         plwidth(1.0);
         pllsty(1);
         pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-                 PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_SUBPAGE, 0.01, 1.0 - vy1,
-                 0.05, COL_BG, COL_FG, 1, 0, 0, n, opt, 0.8, 0.75, 1.8, 0.0, tcol, text, NULL, NULL, NULL, NULL,
+                 PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE | PL_POSITION_SUBPAGE, vx1 + LEGEND_GAP,
+                 1.0 - vy1, 0.05, COL_BG, COL_FG, 1, 0, 0, n, opt, 0.8, 0.75, 1.8, 0.0, tcol, text, NULL, NULL, NULL, NULL,
                  lcol, lsty, lw, p->symbols ? lcol : NULL, p->symbols ? ssc : NULL, p->symbols ? snum : NULL,
                  p->symbols ? sym : NULL);
     }
@@ -560,7 +567,7 @@ static void draw_panel(const Panel *p, double x0, double x1, double vx1, double 
     }
     plcol0(COL_FG);
     plwidth(1.0);
-    plbox("bcnst", 0.0, 0, p->logy ? "bcntvo" : "bcnstv", ytick, nysub);
+    plbox(xlabel ? "bcnst" : "bcst", 0.0, 0, p->logy ? "bcntvo" : "bcnstv", ytick, nysub);
     if (p->logy) plslabelfunc(NULL, NULL);
     char yl[256], tt[512];
     pl_text(yl, sizeof yl, p->ylabel);
@@ -568,10 +575,11 @@ static void draw_panel(const Panel *p, double x0, double x1, double vx1, double 
     pllab(xlabel ? xlabel : "", "", tt);
     plmtex("l", p->logy ? 5.0 : 4.2, 0.5, 0.5, yl);
     if (!any && p->empty_note) plmtex("t", -2.0, 0.5, 0.5, p->empty_note);
-    draw_legend(p, vy1);
+    draw_legend(p, vx1, vy1);
 }
 
-/* one figure of one or two stacked panels sharing the x axis */
+/* one figure of one to three stacked panels sharing the x axis (three: time numbers only on
+ * the bottom one, like the paper's stacked figures) */
 static int figure(const char *dir, const char *file, const char *title, const char *xlabel, Panel *panels,
                   int np, PlotFiles *made, ElbowError *err) {
     double x0 = 0, x1 = 1;
@@ -607,9 +615,13 @@ static int figure(const char *dir, const char *file, const char *title, const ch
     pladv(0);
     if (np == 1) {
         draw_panel(&panels[0], x0, x1, vx1, 0.11, 0.91, xlabel, title);
-    } else {
+    } else if (np == 2) {
         draw_panel(&panels[0], x0, x1, vx1, 0.57, 0.91, "", title);
         draw_panel(&panels[1], x0, x1, vx1, 0.11, 0.45, xlabel, "");
+    } else {
+        draw_panel(&panels[0], x0, x1, vx1, 0.665, 0.92, NULL, title);
+        draw_panel(&panels[1], x0, x1, vx1, 0.39, 0.645, NULL, "");
+        draw_panel(&panels[2], x0, x1, vx1, 0.10, 0.37, xlabel, "");
     }
     return fig_end(&g, made, err);
 }
@@ -631,6 +643,12 @@ static void run_name(const char *dir, char *out, size_t cap) {
     b = b ? b + 1 : tmp;
     if (strcmp(b, ".") == 0 || strcmp(b, "..") == 0 || !*b) b = "";
     size_t len = strlen(b);
+    /* a run being written lives in ".<name>.tmp-<pid>-<n>" (output.c): its final name */
+    const char *tm = b[0] == '.' ? strstr(b, ".tmp-") : NULL;
+    if (tm && tm > b + 1) {
+        len = (size_t)(tm - b - 1);
+        b++;
+    }
     if (len >= cap) len = cap - 1;
     memcpy(out, b, len);
     out[len] = '\0';
@@ -736,7 +754,7 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
     const double *t = c.col[s_time];
     char run[256], title[512];
     run_name(run_dir, run, sizeof run);
-    Series ser[MAX_MUSCLES];
+    Series ser[2 * MAX_MUSCLES + 1];
     int ns = 0;
     double *work = malloc(n * sizeof *work);
     if (!work) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "out of memory");
@@ -759,7 +777,7 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
     /* muscle tension */
     if (!rc && nm > 0) {
         for (int m = 0; m < nm && !rc; m++) SERIES(c.col[s_ten[m]], mname[m]);
-        Panel p = {"tension [N]", ser, ns, 0, 0, 0, NULL};
+        Panel p = {"tension [N]", ser, ns, 0, 0, 0, NULL, 0};
         title_for(title, sizeof title, "Muscle tension", run);
         if (!rc) rc = figure(run_dir, "muscle_tension.png", title, "time [s]", &p, 1, made, err);
         CLEAR_SERIES();
@@ -775,7 +793,7 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
             for (size_t i = 0; i < n; i++) work[i] = L ? 100.0 * (L[i] - L0) : NAN;
             SERIES(work, mname[m]);
         }
-        Panel p = {"length change from t=0 [cm]", ser, ns, 0, 0, 0, NULL};
+        Panel p = {"length change from t=0 [cm]", ser, ns, 0, 0, 0, NULL, 0};
         title_for(title, sizeof title, "Muscle path length", run);
         if (!rc) rc = figure(run_dir, "muscle_length.png", title, "time [s]", &p, 1, made, err);
         CLEAR_SERIES();
@@ -783,7 +801,7 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
     /* forearm angle to the horizontal (paper Fig. 18) */
     if (!rc && s_elev >= 0) {
         SERIES(c.col[s_elev], "forearm elevation");
-        Panel p = {"forearm angle to the horizontal [deg]", ser, ns, 0, 0, 0, NULL};
+        Panel p = {"forearm angle to the horizontal [deg]", ser, ns, 0, 0, 0, NULL, 0};
         title_for(title, sizeof title, "Forearm angle to the horizontal", run);
         if (!rc) rc = figure(run_dir, "forearm_angle.png", title, "time [s]", &p, 1, made, err);
         CLEAR_SERIES();
@@ -792,7 +810,7 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
     if (!rc && (s_ang[0] >= 0 || s_ang[1] >= 0)) {
         for (int i = 0; i < 2 && !rc; i++)
             if (s_ang[i] >= 0) SERIES(c.col[s_ang[i]], ang_labels[i]);
-        Panel p = {"joint angle [deg]", ser, ns, 0, 0, 0, NULL};
+        Panel p = {"joint angle [deg]", ser, ns, 0, 0, 0, NULL, 0};
         title_for(title, sizeof title, "Joint angles", run);
         if (!rc) rc = figure(run_dir, "joint_angles.png", title, "time [s]", &p, 1, made, err);
         CLEAR_SERIES();
@@ -809,8 +827,8 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
             for (size_t k = 0; k < n; k++) work[k] = fabs(r[k]) > 0 && isfinite(r[k]) ? log10(fabs(r[k])) : NAN;
             SERIES(work, res_labels[i]);
         }
-        Panel p[2] = {{"|residual| [m]", ser, ntop, 1, top_colour, 0, "all residuals are exactly zero"},
-                      {"|residual| [rad]", ser + ntop, nbot, 1, 3, 0, "all residuals are exactly zero"}};
+        Panel p[2] = {{"|residual| [m]", ser, ntop, 1, top_colour, 0, "all residuals are exactly zero", 0},
+                      {"|residual| [rad]", ser + ntop, nbot, 1, 3, 0, "all residuals are exactly zero", 0}};
         title_for(title, sizeof title, "Constraint residuals (zeros not shown)", run);
         if (!rc) {
             if (ntop && nbot) rc = figure(run_dir, "residuals.png", title, "time [s]", p, 2, made, err);
@@ -827,10 +845,39 @@ int plot_run_files(const char *run_dir, PlotFiles *made, ElbowError *err) {
             if (s_rf[i] >= 0) SERIES(c.col[s_rf[i]], rx_labels[rx_kind][i]);
         for (int i = 0; i < 3 && !rc; i++)
             if (s_rcmp[i] >= 0) SERIES(c.col[s_rcmp[i]], rx_labels[rx_kind][i]);
-        Panel p[2] = {{"joint reaction |F| [N]", ser, nrf, 0, 0, 0, NULL},
-                      {"compression [N]", ser + nrf, nrc, 0, 0, 0, NULL}};
+        Panel p[2] = {{"joint reaction |F| [N]", ser, nrf, 0, 0, 0, NULL, 0},
+                      {"compression [N]", ser + nrf, nrc, 0, 0, 0, NULL, 0}};
         title_for(title, sizeof title, "Joint reaction forces", run);
         if (!rc) rc = figure(run_dir, "joint_reactions.png", title, "time [s]", p, nrc ? 2 : 1, made, err);
+        CLEAR_SERIES();
+    }
+    /* summary, laid out like the paper's Figs. 17, 18 and 20: tension, length change and the
+     * forearm angle stacked on one time axis (muscles named once, beside the tension panel) */
+    if (!rc && nm > 0 && (have_len || s_elev >= 0)) {
+        for (int m = 0; m < nm && !rc; m++) SERIES(c.col[s_ten[m]], mname[m]);
+        int nlen = 0;
+        for (int m = 0; m < nm && !rc && have_len; m++, nlen++) {
+            const double *L = s_len[m] >= 0 ? c.col[s_len[m]] : NULL;
+            double L0 = NAN;
+            for (size_t i = 0; L && i < n && !isfinite(L0); i++) L0 = L[i];
+            for (size_t i = 0; i < n; i++) work[i] = L ? 100.0 * (L[i] - L0) : NAN;
+            SERIES(work, mname[m]);
+        }
+        int nel = 0;
+        if (!rc && s_elev >= 0) {
+            SERIES(c.col[s_elev], "forearm elevation");
+            nel = 1;
+        }
+        Panel p[3] = {{"tension [N]", ser, nm, 0, 0, 0, NULL, 0},
+                      {"\xce\x94 length [cm]", ser + nm, nlen, 0, 0, 0, NULL, 1},
+                      {"forearm [deg]", ser + nm + nlen, nel, 0, 0, 0, NULL, 0}};
+        /* a missing panel (no lengths or no forearm angle) leaves two */
+        Panel q[3];
+        int np = 0;
+        for (int i = 0; i < 3; i++)
+            if (p[i].nser > 0) q[np++] = p[i];
+        title_for(title, sizeof title, "Tension, length change, forearm angle", run);
+        if (!rc) rc = figure(run_dir, "summary.png", title, "time [s]", q, np, made, err);
         CLEAR_SERIES();
     }
 #undef SERIES
@@ -974,7 +1021,7 @@ static int plot_table(const char *dir, const char *csvname, const char *prefix, 
             unit_label(c.names[0], title, sizeof title, 0);
             char t2[600];
             snprintf(t2, sizeof t2, "%s vs %s", FIGS[fig].what, title);
-            Panel p = {FIGS[fig].ylabel, ser, ns, 0, 0, symbols, NULL};
+            Panel p = {FIGS[fig].ylabel, ser, ns, 0, 0, symbols, NULL, 0};
             char file[64];
             snprintf(file, sizeof file, "%s_%s.png", prefix, FIGS[fig].file);
             rc = figure(dir, file, t2, xl, &p, 1, made, err);

@@ -1,7 +1,8 @@
 /* PLplot figures of a run folder and of a parameter sweep (PNG, pngcairo device).
  *
  * Every figure is 1000x700 px, white background, black axes, a light grey grid, labelled
- * axes with units, a title, and a legend outside the plot on the right. Each is written to
+ * axes with units, a title, and a legend just right of the axes. Lines past the palette's 10
+ * colours repeat them with another line style. Each is written to
  * <name>.png.tmp, checked (PNG signature and IEND trailer) and renamed into place, so a
  * failure never leaves a half-written PNG. The output is deterministic: the same CSV gives
  * the same PNG bytes. PLplot keeps global state: call these from one thread only. */
@@ -28,6 +29,9 @@ typedef struct {
  *   joint_angles.png    flexion and pronation [deg] vs time
  *   residuals.png       |eq3..eq5| [m] (top panel) and |eq6| [rad] (bottom), log y, zeros
  *                       skipped
+ *   joint_reactions.png joint reaction |F| and compression [N] (when those columns exist)
+ *   summary.png         tension, length change and forearm angle stacked on one time axis
+ *                       (laid out like the paper's Figs. 17, 18 and 20; with muscles)
  * Muscles are the columns ending in _tension_N (the prefix is the name). A figure whose
  * columns are absent is skipped. Non-finite values (a faulted run) are left as gaps.
  * Returns 0, or ELBOW_EXIT_OUTPUT with a message: missing/unreadable CSV, malformed header
@@ -54,5 +58,8 @@ int plot_available(void);
 
 /* the colour of line i (0-based) in every figure, 0..255 per channel (for tests) */
 void plot_line_rgb(int i, int rgb[3]);
+/* the PLplot line style (pllsty: 1 solid, 2..8 dashed/dotted) of line i: solid for the first
+ * palette of colours, the next style for each repeat of the palette (for tests) */
+int plot_line_style(int i);
 
 #endif

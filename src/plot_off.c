@@ -34,3 +34,8 @@ void plot_line_rgb(int i, int rgb[3]) {
     (void)i;
     rgb[0] = rgb[1] = rgb[2] = 0;
 }
+
+int plot_line_style(int i) {
+    (void)i;
+    return 1;
+}

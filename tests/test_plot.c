@@ -229,10 +229,10 @@ static int same_bytes(const char *a, const char *b) {
 
 /* ---- tests ------------------------------------------------------------------------------- */
 
-static const char *const run_figures[5] = {"muscle_tension.png", "muscle_length.png", "forearm_angle.png",
-                                           "joint_angles.png", "residuals.png"};
+static const char *const run_figures[6] = {"muscle_tension.png", "muscle_length.png", "forearm_angle.png",
+                                           "joint_angles.png", "residuals.png", "summary.png"};
 
-/* 6000 rows (decimated to 4000 points per line): all five figures, listed in order */
+/* 6000 rows (decimated to 4000 points per line): all six figures, listed in order */
 static int test_run_figures(void) {
     const char *dir = fresh_dir("run");
     ENSURE(write_run_csv(dir, 6000, 1, -1, 0, 0) == 0);
@@ -241,13 +241,14 @@ static int test_run_figures(void) {
     int rc = plot_run_files(dir, &made, &err);
     if (rc) fprintf(stderr, "  %s\n", err.msg);
     ENSURE(rc == 0);
-    ENSURE(made.n == 5);
-    for (int i = 0; i < 5; i++) ENSURE(strcmp(made.name[i], run_figures[i]) == 0);
+    ENSURE(made.n == 6);
+    for (int i = 0; i < 6; i++) ENSURE(strcmp(made.name[i], run_figures[i]) == 0);
     ENSURE(check_figure(dir, "muscle_tension.png", 2) == 0);
     ENSURE(check_figure(dir, "muscle_length.png", 2) == 0);
     ENSURE(check_figure(dir, "forearm_angle.png", 1) == 0);
     ENSURE(check_figure(dir, "joint_angles.png", 2) == 0);
     ENSURE(check_figure(dir, "residuals.png", 3) == 0);
+    ENSURE(check_figure(dir, "summary.png", 2) == 0);
     ENSURE(count_tmp(dir) == 0);
     ENSURE(file_exists(dir, "timeseries.csv"));
     return 0;
@@ -319,6 +320,7 @@ static int test_run_without_muscles(void) {
     ENSURE(check_figure(dir, "forearm_angle.png", 1) == 0);
     ENSURE(check_figure(dir, "joint_angles.png", 2) == 0);
     ENSURE(check_figure(dir, "residuals.png", 3) == 0);
+    ENSURE(!file_exists(dir, "summary.png")); /* a summary needs muscles */
     ENSURE(count_tmp(dir) == 0);
     return 0;
 }
@@ -496,6 +498,92 @@ static int test_plot_line_colours_distinct(void) {
     return 0;
 }
 
+/* dark pixels (< 160 in every channel: thin lines may fall between two pixel columns) in
+ * column x, rows [y0, y1): the axes' vertical borders and the legend box's sides */
+static int dark_column(const Image *im, int x, int y0, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1 && y < im->h; y++) {
+        const unsigned char *p = im->rgb + 3 * ((size_t)y * im->w + x);
+        n += p[0] < 160 && p[1] < 160 && p[2] < 160;
+    }
+    return n;
+}
+
+/* horizontal gap [px] between the plot's right axis and the legend box's left side in the
+ * upper part of the figure; -1 if either is not found */
+static int legend_gap(const char *dir, const char *name, int y0, int y1) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    Image im;
+    if (png_load(path, &im)) return -1;
+    int axis = -1, legend = -1, most = (y1 - y0) / 2;
+    for (int x = im.w / 2; x < im.w; x++) { /* the right border: the longest dark column */
+        int n = dark_column(&im, x, y0, y1);
+        if (n > most) most = n, axis = x;
+    }
+    for (int x = axis + 3; axis >= 0 && x < im.w && legend < 0; x++)
+        if (dark_column(&im, x, 30, y1) >= 25) legend = x;
+    free(im.rgb);
+    if (axis < 0 || legend < 0) fprintf(stderr, "  %s: axis column %d, legend column %d\n", name, axis, legend);
+    return axis >= 0 && legend >= 0 ? legend - axis : -1;
+}
+
+/* the legend sits just right of the axes, also with short names (it used to hug the right
+ * edge of the figure, far from the data); the summary stacks tension, length change and
+ * forearm angle on one time axis, names the muscles once, beside the tension panel */
+static int test_legend_beside_axes(void) {
+    const char *dir = fresh_dir("legend");
+    ENSURE(write_run_csv(dir, 500, 1, -1, 0, 0) == 0);
+    ElbowError err = {0, ""};
+    ENSURE(plot_run(dir, &err) == 0);
+    int g1 = legend_gap(dir, "muscle_tension.png", 120, 560), g2 = legend_gap(dir, "forearm_angle.png", 120, 560);
+    int g3 = legend_gap(dir, "summary.png", 60, 150);
+    printf("  legend gap: tension %d px, forearm %d px, summary %d px\n", g1, g2, g3);
+    ENSURE(g1 > 0 && g1 <= 30);
+    ENSURE(g2 > 0 && g2 <= 30);
+    ENSURE(g3 > 0 && g3 <= 30);
+    return 0;
+}
+
+/* past the 10 palette colours, lines repeat a colour with another line style: every (colour,
+ * style) pair of the first 80 series is different, line i and i + 10 differ in style, the
+ * first 10 are solid; a run with 12 muscles makes its figures (summary included) */
+static int test_line_styles_past_palette(void) {
+    for (int i = 0; i < 10; i++) ENSURE(plot_line_style(i) == 1);
+    for (int i = 0; i < 70; i++) ENSURE(plot_line_style(i) != plot_line_style(i + 10));
+    for (int i = 0; i < 80; i++)
+        for (int j = 0; j < i; j++) {
+            int a[3], b[3];
+            plot_line_rgb(i, a);
+            plot_line_rgb(j, b);
+            int same_colour = a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+            ENSURE(!(same_colour && plot_line_style(i) == plot_line_style(j)));
+        }
+    const char *dir = fresh_dir("twelve");
+    char path[512];
+    snprintf(path, sizeof path, "%s/timeseries.csv", dir);
+    FILE *f = fopen(path, "w");
+    ENSURE(f != NULL);
+    fputs("time_s,forearm_elevation_deg", f);
+    for (int m = 0; m < 12; m++) fprintf(f, ",m%02d_tension_N,m%02d_length_m", m, m);
+    fputc('\n', f);
+    for (int i = 0; i < 200; i++) {
+        double t = 0.01 * i;
+        fprintf(f, "%g,%g", t, 30 * sin(t));
+        for (int m = 0; m < 12; m++) fprintf(f, ",%g,%g", m + sin(t + m), 0.2 + 0.01 * m * t);
+        fputc('\n', f);
+    }
+    ENSURE(fclose(f) == 0);
+    ElbowError err = {0, ""};
+    PlotFiles made;
+    int rc = plot_run_files(dir, &made, &err);
+    if (rc) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(rc == 0);
+    ENSURE(file_exists(dir, "summary.png") && file_exists(dir, "muscle_tension.png"));
+    ENSURE(check_figure(dir, "summary.png", 10) == 0);
+    return 0;
+}
+
 TEST_MAIN(test_run_figures, test_run_deterministic, test_spike_survives_decimation, test_run_without_muscles,
           test_malformed_rows, test_malformed_header, test_missing_folder_and_csv, test_unwritable_figure,
-          test_sweep_figures, test_plot_line_colours_distinct)
+          test_sweep_figures, test_plot_line_colours_distinct, test_legend_beside_axes, test_line_styles_past_palette)
