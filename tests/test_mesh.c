@@ -18,6 +18,7 @@
 #include "massprops.h"
 #include <ode/ode.h>
 #include "mesh.h"
+#include "run.h"
 #include "test.h"
 #include "vec3.h"
 
@@ -695,6 +696,94 @@ static int test_special_files_refused(void) {
     return 0;
 }
 
+/* distance [m] from p to triangle (a, b, c): the closest point by Voronoi regions (vertex,
+ * edge or face), as in Ericson, Real-Time Collision Detection, 5.1.5 */
+static double point_triangle_distance(const double p[3], const double a[3], const double b[3], const double c[3]) {
+    double ab[3], ac[3], ap[3], bp[3], cp[3], q[3];
+    v3_sub(ab, b, a);
+    v3_sub(ac, c, a);
+    v3_sub(ap, p, a);
+    double d1 = v3_dot(ab, ap), d2 = v3_dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return v3_dist(p, a);
+    v3_sub(bp, p, b);
+    double d3 = v3_dot(ab, bp), d4 = v3_dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return v3_dist(p, b);
+    double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        v3_madd(q, a, ab, d1 / (d1 - d3));
+        return v3_dist(p, q);
+    }
+    v3_sub(cp, p, c);
+    double d5 = v3_dot(ab, cp), d6 = v3_dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return v3_dist(p, c);
+    double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        v3_madd(q, a, ac, d2 / (d2 - d6));
+        return v3_dist(p, q);
+    }
+    double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        double bc[3];
+        v3_sub(bc, c, b);
+        v3_madd(q, b, bc, (d4 - d3) / ((d4 - d3) + (d5 - d6)));
+        return v3_dist(p, q);
+    }
+    double den = 1.0 / (va + vb + vc);
+    v3_madd(q, a, ab, vb * den);
+    v3_madd(q, q, ac, vc * den);
+    return v3_dist(p, q);
+}
+
+/* distance [m] from p to the surface of mesh m (every triangle) */
+static double point_mesh_distance(const Mesh *m, const double p[3]) {
+    double best = HUGE_VAL;
+    for (int t = 0; t < m->ntriangles; t++) {
+        const uint32_t *ix = m->indices + 3 * (size_t)t;
+        best = fmin(best, point_triangle_distance(p, m->vertices + 3 * (size_t)ix[0], m->vertices + 3 * (size_t)ix[1],
+                                                  m->vertices + 3 * (size_t)ix[2]));
+    }
+    return best;
+}
+
+/* every muscle attachment and via point of the shipped model (scenes/elbow.yaml) lies within
+ * 5 mm of its bone's surface (the shipped meshes, reference frame), except the two triceps
+ * via points that carry its line of action over the back of the distal humerus (15 and 20 mm
+ * behind it, before its wrap cylinder): listed here, so that any other point drifting off
+ * fails. The largest distance of each muscle is printed. */
+static int test_attachments_on_bones(void) {
+    static ElbowModel m;
+    ElbowError err = {0};
+    if (run_load_model("scenes/elbow.yaml", NULL, 0, &m, &err)) fprintf(stderr, "  %s\n", err.msg);
+    ENSURE(err.code == 0 && m.nmuscles > 0);
+    /* the distance is right on known cases: a vertex, and a point 3 mm off a face */
+    const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0}, c[3] = {0, 1, 0}, off[3] = {0.2, 0.2, 0.003}, far[3] = {2, 0, 0};
+    ENSURE_NEAR(point_triangle_distance(off, a, b, c), 0.003, 1e-12);
+    ENSURE_NEAR(point_triangle_distance(far, a, b, c), 1.0, 1e-12);
+    double worst = 0.0;
+    int exempt = 0;
+    for (int i = 0; i < m.nmuscles; i++) {
+        double mx = 0.0;
+        for (int k = 0; k < m.muscles[i].npoints; k++) {
+            const PathPointDef *pp = &m.muscles[i].points[k];
+            ENSURE(m.meshes[pp->body].ntriangles > 0);
+            double dk = point_mesh_distance(&m.meshes[pp->body], pp->point);
+            if (!strcmp(m.muscles[i].name, "triceps") && (k == 1 || k == 2) && k < m.muscles[i].npoints - 1) {
+                printf("  triceps via point %d: %.2f mm behind the humerus (exempt)\n", k, 1000.0 * dk);
+                exempt++;
+                continue;
+            }
+            if (dk > 0.005) printf("  %s point %d (%s [%.4f, %.4f, %.4f]): %.2f mm\n", m.muscles[i].name, k, m.bodies[pp->body].name, pp->point[0], pp->point[1], pp->point[2], 1000.0 * dk);
+            mx = fmax(mx, dk);
+        }
+        printf("  %-20s max %.2f mm from its bone's surface\n", m.muscles[i].name, 1000.0 * mx);
+        worst = fmax(worst, mx);
+    }
+    model_free(&m);
+    ENSURE(exempt == 2);
+    ENSURE(worst <= 0.005);
+    return 0;
+}
+
 TEST_MAIN(test_box_closed_form, test_prism_cylinder, test_rejects_bad_meshes, test_millimetre_scale,
           test_massprops_add_and_scale, test_shipped_meshes, test_header_counts_checked_against_size,
-          test_special_files_refused)
+          test_special_files_refused, test_attachments_on_bones)

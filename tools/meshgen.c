@@ -6,7 +6,9 @@
  * (RIGHT arm); origin on the elbow flexion axis; reference pose = anatomical position
  * (humerus vertical, elbow extended, forearm hanging and fully supinated).
  *
- * Design: every bone is ONE generalized tube, genus 0 and watertight by construction.
+ * Design: every bone is ONE generalized tube, genus 0 and watertight by construction; the
+ * hand is six of them (palm with carpus, four fingers, thumb) with disjoint fields, so that
+ * its mesh is six closed shells that never overlap.
  *  - The bone's shape is a signed-distance-like field f(p) < 0 inside, built from a few
  *    primitives (spheres, ellipsoids, tapered capsules, rounded boxes, a z-axis spool for
  *    the trochlea) with smooth unions; joint partners are cut out with a small gap
@@ -146,6 +148,15 @@ static double f_humerus(V3 p) {
     /* shaft, deltoid tuberosity */
     d = smin(d, sd_capsule(p, v3(0.000, 0.050, -0.002), v3(-0.004, 0.250, -0.006), 0.0090, 0.0115), 0.012);
     d = smin(d, sd_ellipsoid(p, v3(0.004, 0.165, 0.006), v3(0.0060, 0.025, 0.0060)), 0.006);
+    /* muscle attachment relief (where scenes/elbow.yaml's paths attach): the lateral
+     * supracondylar ridge (brachioradialis), the back of the lateral epicondyle (anconeus),
+     * the posterolateral shaft (triceps lateral head), the anterior shaft (brachialis origin,
+     * under the biceps) and the anterosuperior head (bicipital groove, biceps long head) */
+    d = smin(d, sd_ellipsoid(p, v3(-0.002, 0.060, 0.019), v3(0.0050, 0.030, 0.0060)), 0.006);
+    d = smin(d, sd_ellipsoid(p, v3(-0.010, 0.016, 0.022), v3(0.0080, 0.009, 0.0060)), 0.004);
+    d = smin(d, sd_ellipsoid(p, v3(-0.007, 0.164, 0.006), v3(0.0060, 0.020, 0.0070)), 0.006);
+    d = smin(d, sd_ellipsoid(p, v3(0.010, 0.112, 0.001), v3(0.0060, 0.025, 0.0090)), 0.008);
+    d = smin(d, sd_ellipsoid(p, v3(0.008, 0.293, 0.008), v3(0.0070, 0.008, 0.0070)), 0.005);
     /* head, greater and lesser tubercles */
     d = smin(d, sd_sphere(p, v3a(HUMERAL_HEAD_C), HUMERAL_HEAD_R), 0.010);
     d = smin(d, sd_ellipsoid(p, v3(0.004, 0.270, 0.010), v3(0.011, 0.018, 0.010)), 0.006);
@@ -175,6 +186,8 @@ static double f_ulna(V3 p) {
     double d = sd_ellipsoid(p, v3(-0.018, 0.004, -0.010), v3(0.0085, 0.017, 0.0095));
     d = smin(d, sd_ellipsoid(p, v3(0.004, -0.0175, -0.009), v3(0.0085, 0.0075, 0.0090)), 0.005);
     d = smin(d, sd_ellipsoid(p, v3(-0.008, -0.022, -0.008), v3(0.0120, 0.018, 0.0100)), 0.006);
+    /* ulnar tuberosity below the coronoid (brachialis, bicipital aponeurosis, pronator teres) */
+    d = smin(d, sd_ellipsoid(p, v3(0.006, -0.040, -0.011), v3(0.0050, 0.009, 0.0050)), 0.004);
     /* shaft to the head */
     d = smin(d, sd_capsule(p, v3(-0.006, -0.030, -0.008), v3(-0.001, -0.218, -0.004), 0.0085, 0.0050), 0.010);
     d = smin(d, f_ulna_distal_raw(p), 0.006);
@@ -190,6 +203,8 @@ static double f_radius(V3 p) {
     /* shaft bowing laterally */
     d = smin(d, sd_capsule(p, v3(0.002, -0.042, 0.011), v3(0.001, -0.125, 0.022), 0.0068, 0.0075), 0.004);
     d = smin(d, sd_capsule(p, v3(0.001, -0.125, 0.022), v3(0.000, -0.215, 0.021), 0.0075, 0.0095), 0.004);
+    /* pronator tuberosity, mid-lateral shaft */
+    d = smin(d, sd_ellipsoid(p, v3(0.005, -0.118, 0.026), v3(0.0050, 0.015, 0.0050)), 0.004);
     /* distal end and styloid */
     d = smin(d, sd_roundbox(p, v3a(DISTAL_RADIUS_C), v3(0.0100, 0.0110, 0.0140), 0.0050), 0.008);
     d = smin(d, sd_capsule(p, v3(0.000, -0.236, 0.027), v3(RADIAL_STYLOID[0], RADIAL_STYLOID[1] + 0.0025,
@@ -199,14 +214,70 @@ static double f_radius(V3 p) {
     return d;
 }
 
-static double f_hand(V3 p) {
-    /* carpus, palm, merged fingers, thumb (anterolateral in the anatomical position) */
-    double d = sd_roundbox(p, v3(0.001, -0.272, 0.006), v3(0.013, 0.016, 0.030), 0.010);
-    d = smin(d, sd_roundbox(p, v3(0.002, -0.320, 0.005), v3(0.015, 0.045, 0.040), 0.012), 0.015);
-    d = smin(d, sd_roundbox(p, v3(0.000, -0.395, 0.003), v3(0.010, 0.045, 0.036), 0.009), 0.015);
-    d = smin(d, sd_capsule(p, v3(0.010, -0.285, 0.032), v3(0.026, -0.350, 0.038), 0.0090, 0.0075), 0.010);
+/* The hand is six disjoint closed tubes in one mesh: palm (with the carpus), four fingers and
+ * the thumb, each cut away from the palm with a gap so that they never overlap (the mesh is a
+ * valid closed solid and its volume the sum of theirs). Anatomical position: palm anterior
+ * (+x), fingers hanging (-y) and slightly flexed, thumb lateral (+z) and anterior. */
+static double f_palm_raw(V3 p) {
+    double d = sd_roundbox(p, v3(0.001, -0.272, 0.006), v3(0.013, 0.016, 0.030), 0.010);          /* carpus */
+    d = smin(d, sd_roundbox(p, v3(0.002, -0.318, 0.005), v3(0.0135, 0.043, 0.039), 0.011), 0.015); /* palm */
+    /* thenar and hypothenar eminences on the palm's face */
+    d = smin(d, sd_ellipsoid(p, v3(0.012, -0.305, 0.028), v3(0.008, 0.022, 0.012)), 0.006);
+    d = smin(d, sd_ellipsoid(p, v3(0.011, -0.320, -0.024), v3(0.007, 0.026, 0.010)), 0.006);
+    /* knuckles (metacarpal heads) along the distal edge */
+    static const double kz[4] = {0.031, 0.012, -0.007, -0.024};
+    for (int k = 0; k < 4; k++) d = smin(d, sd_sphere(p, v3(0.001, -0.356, kz[k]), 0.0105), 0.006);
+    return d;
+}
+
+static double f_palm(V3 p) {
+    double d = f_palm_raw(p);
     d = cut(d, f_radius(p), JOINT_GAP);
     d = cut(d, f_ulna_distal_raw(p), JOINT_GAP);
+    return d;
+}
+
+/* finger k (0 index, 1 middle, 2 ring, 3 little): three phalanges with knuckles, flexed a
+ * little towards the palm side, cut from the palm */
+static double f_finger(V3 p, int k) {
+    static const double z[4] = {0.031, 0.012, -0.007, -0.024};
+    static const double tip[4] = {-0.431, -0.440, -0.433, -0.417}; /* fingertip heights [m] */
+    static const double r0[4] = {0.0085, 0.0088, 0.0083, 0.0074};
+    double top = -0.352, L = top - tip[k], r = r0[k];
+    V3 a = v3(0.001, top, z[k]);
+    V3 j1 = v3(0.004, top - 0.48 * L, z[k] + 0.0006 * (k - 1.5));
+    V3 j2 = v3(0.008, top - 0.76 * L, z[k] + 0.0010 * (k - 1.5));
+    V3 e = v3(0.012, tip[k] + 0.80 * r, z[k] + 0.0012 * (k - 1.5));
+    double d = sd_capsule(p, a, j1, r, 0.93 * r);
+    d = smin(d, sd_capsule(p, j1, j2, 0.90 * r, 0.84 * r), 0.002);
+    d = smin(d, sd_capsule(p, j2, e, 0.82 * r, 0.80 * r), 0.002);
+    d = smin(d, sd_sphere(p, j1, 0.99 * r), 0.002); /* interphalangeal joints */
+    d = smin(d, sd_sphere(p, j2, 0.90 * r), 0.002);
+    return cut(d, f_palm_raw(p), JOINT_GAP);
+}
+static double f_finger0(V3 p) { return f_finger(p, 0); }
+static double f_finger1(V3 p) { return f_finger(p, 1); }
+static double f_finger2(V3 p) { return f_finger(p, 2); }
+static double f_finger3(V3 p) { return f_finger(p, 3); }
+
+/* thumb: metacarpal and two phalanges from the lateral carpus, anterolateral and downwards */
+static double f_thumb(V3 p) {
+    V3 a = v3(0.010, -0.282, 0.036), j1 = v3(0.020, -0.318, 0.046), j2 = v3(0.027, -0.343, 0.050),
+       e = v3(0.031, -0.362, 0.051);
+    double d = sd_capsule(p, a, j1, 0.0100, 0.0092);
+    d = smin(d, sd_capsule(p, j1, j2, 0.0090, 0.0084), 0.002);
+    d = smin(d, sd_capsule(p, j2, e, 0.0082, 0.0076), 0.002);
+    d = smin(d, sd_sphere(p, j1, 0.0098), 0.002);
+    d = cut(d, f_palm_raw(p), JOINT_GAP);
+    d = cut(d, f_radius(p), JOINT_GAP);
+    return d;
+}
+
+/* the whole hand (the diagnostics' shape) */
+static double f_hand(V3 p) {
+    double d = f_palm(p);
+    d = fmin(d, f_thumb(p));
+    d = fmin(d, fmin(fmin(f_finger0(p), f_finger1(p)), fmin(f_finger2(p), f_finger3(p))));
     return d;
 }
 
@@ -217,15 +288,36 @@ typedef struct {
     Field f;
     double xmin, xmax, zmin, zmax; /* generous x-z box containing every slice */
     double ylo, yhi;               /* generous y range containing the bone */
+    double ring_share;             /* this tube's rings and segments: share of the defaults */
 } Bone;
 
+/* the meshes (one file each) and the field of each as a whole */
 static const Bone BONES[] = {
-    {"humerus", f_humerus, -0.040, 0.040, -0.050, 0.045, -0.030, 0.320},
-    {"ulna", f_ulna, -0.035, 0.030, -0.030, 0.020, -0.260, 0.040},
-    {"radius", f_radius, -0.025, 0.025, -0.010, 0.045, -0.270, 0.000},
-    {"hand", f_hand, -0.030, 0.045, -0.045, 0.055, -0.460, -0.240},
+    {"humerus", f_humerus, -0.040, 0.040, -0.050, 0.045, -0.030, 0.320, 1.0},
+    {"ulna", f_ulna, -0.035, 0.030, -0.030, 0.020, -0.260, 0.040, 1.0},
+    {"radius", f_radius, -0.025, 0.025, -0.010, 0.045, -0.270, 0.000, 1.0},
+    {"hand", f_hand, -0.030, 0.050, -0.045, 0.065, -0.460, -0.240, 1.0},
 };
 #define NBONES ((int)(sizeof BONES / sizeof BONES[0]))
+
+/* the tubes of each mesh: one for a bone, six for the hand (disjoint fields) */
+typedef struct {
+    int mesh; /* index into BONES */
+    Bone tube;
+} Part;
+
+static const Part PARTS[] = {
+    {0, {"humerus", f_humerus, -0.040, 0.040, -0.050, 0.045, -0.030, 0.320, 1.0}},
+    {1, {"ulna", f_ulna, -0.035, 0.030, -0.030, 0.020, -0.260, 0.040, 1.0}},
+    {2, {"radius", f_radius, -0.025, 0.025, -0.010, 0.045, -0.270, 0.000, 1.0}},
+    {3, {"palm", f_palm, -0.030, 0.045, -0.045, 0.055, -0.380, -0.240, 0.75}},
+    {3, {"thumb", f_thumb, -0.005, 0.050, 0.015, 0.065, -0.380, -0.260, 0.45}},
+    {3, {"index", f_finger0, -0.015, 0.030, 0.010, 0.050, -0.450, -0.330, 0.45}},
+    {3, {"middle", f_finger1, -0.015, 0.030, -0.010, 0.032, -0.450, -0.330, 0.45}},
+    {3, {"ring", f_finger2, -0.015, 0.030, -0.028, 0.013, -0.450, -0.330, 0.45}},
+    {3, {"little", f_finger3, -0.015, 0.030, -0.045, -0.004, -0.450, -0.330, 0.45}},
+};
+#define NPARTS ((int)(sizeof PARTS / sizeof PARTS[0]))
 
 /* ---- slicing ------------------------------------------------------------------------- */
 
@@ -466,6 +558,34 @@ static int build_tube(const Bone *b, int nrings, int nseg, Tube *out) {
     return 0;
 }
 
+/* moves part's vertices and triangles onto the end of mesh (volumes add, boxes merge) */
+static int append_tube(Tube *mesh, Tube *part) {
+    if (mesh->nv == 0) {
+        *mesh = *part;
+        return 0;
+    }
+    double *v = realloc(mesh->v, (size_t)(mesh->nv + part->nv) * 3 * sizeof *v);
+    int *t = v ? realloc(mesh->t, (size_t)(mesh->nt + part->nt) * 3 * sizeof *t) : NULL;
+    if (!v || !t) {
+        fprintf(stderr, "meshgen: out of memory\n");
+        return 1;
+    }
+    mesh->v = v;
+    mesh->t = t;
+    memcpy(v + 3 * (size_t)mesh->nv, part->v, (size_t)part->nv * 3 * sizeof *v);
+    for (int k = 0; k < 3 * part->nt; k++) t[3 * (size_t)mesh->nt + k] = part->t[k] + mesh->nv;
+    mesh->nv += part->nv;
+    mesh->nt += part->nt;
+    mesh->volume += part->volume;
+    for (int c = 0; c < 3; c++) {
+        mesh->bmin[c] = fmin(mesh->bmin[c], part->bmin[c]);
+        mesh->bmax[c] = fmax(mesh->bmax[c], part->bmax[c]);
+    }
+    free(part->v);
+    free(part->t);
+    return 0;
+}
+
 static int write_obj(const char *path, const Bone *b, const Tube *m) {
     FILE *fp = fopen(path, "w");
     if (!fp) {
@@ -474,7 +594,7 @@ static int write_obj(const char *path, const Bone *b, const Tube *m) {
     }
     fprintf(fp, "# elbowsim %s, generated by tools/meshgen.c (elbow_meshgen); do not edit\n", b->name);
     fprintf(fp, "# metres; x anterior, y superior, z lateral (right arm); anatomical reference pose\n");
-    fprintf(fp, "# closed genus-0 surface, counter-clockwise faces seen from outside\n");
+    fprintf(fp, "# closed surface(s) of genus 0, counter-clockwise faces seen from outside\n");
     fprintf(fp, "# %d vertices, %d triangles\n", m->nv, m->nt);
     fprintf(fp, "o %s\n", b->name);
     for (int i = 0; i < m->nv; i++)
@@ -536,9 +656,16 @@ int main(int argc, char **argv) {
     }
 
     Tube tubes[NBONES];
+    memset(tubes, 0, sizeof tubes);
     char path[4096];
+    for (int k = 0; k < NPARTS; k++) {
+        const Bone *pb = &PARTS[k].tube;
+        int nr = (int)lround(nrings * pb->ring_share), ns = (int)lround(nseg * pb->ring_share);
+        Tube part;
+        if (build_tube(pb, nr < 3 ? 3 : nr, ns < 3 ? 3 : ns, &part)) return 1;
+        if (append_tube(&tubes[PARTS[k].mesh], &part)) return 1;
+    }
     for (int b = 0; b < NBONES; b++) {
-        if (build_tube(&BONES[b], nrings, nseg, &tubes[b])) return 1;
         snprintf(path, sizeof path, "%s/%s.obj", outdir, BONES[b].name);
         if (write_obj(path, &BONES[b], &tubes[b])) return 1;
         printf("%-8s %6d vertices %6d triangles  length %.4f m  volume %.4g m^3\n", BONES[b].name, tubes[b].nv,
