@@ -9,9 +9,9 @@ trap 'rm -rf "$out"' EXIT
 img=docs/images
 mkdir -p "$img"
 run() { build/elbowsim run "$@" --quiet --force --set "output.root=$out"; }
-run scenes/biceps_impulse.yaml --frames --set render.fps=2 --set 'render.camera={eye: [0.10, 0.09, 0.85], target: [0.10, 0.09, 0], up: [0, 1, 0]}'
+run scenes/biceps_impulse.yaml --frames --set render.fps=2
 run scenes/biceps_impulse_gravity.yaml
-run scenes/pronation.yaml --frames --set render.fps=1 --set 'render.camera={eye: [0.9, 0.05, 0.0], target: [0.1, 0.05, 0.0], up: [0, 1, 0]}'
+run scenes/pronation.yaml --frames --set render.fps=1 --set render.view=front
 run scenes/combined.yaml
 run scenes/loads.yaml
 run scenes/loads_passive.yaml

@@ -96,7 +96,8 @@ struct Renderer {
 /* ------------------------------------------------------------------ bitmap font --- */
 
 /* 5x7 glyphs on a 5x9 cell (rows top to bottom, the last two are descenders, NULL = blank),
- * '#' = ink. Upper case is drawn as lower case; characters not listed are blank. */
+ * '#' = ink. Upper case without its own glyph (all but N) is drawn as lower case; characters
+ * not listed are blank. */
 #define FONT_ROWS 9
 typedef struct {
     char c;
@@ -150,13 +151,14 @@ static const Glyph FONT[] = {
     {'x', {".....", ".....", "#...#", ".#.#.", "..#..", ".#.#.", "#...#"}},
     {'y', {".....", ".....", "#...#", "#...#", "#...#", "#...#", ".####", "....#", ".###."}},
     {'z', {".....", ".....", "#####", "...#.", "..#..", ".#...", "#####"}},
+    {'N', {"#...#", "##..#", "##..#", "#.#.#", "#..##", "#..##", "#...#"}}, /* newton */
 };
 
 /* the glyph of a character, NULL = blank */
 static const Glyph *font_glyph(char c) {
-    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
     for (size_t i = 0; i < sizeof FONT / sizeof FONT[0]; i++)
         if (FONT[i].c == c) return &FONT[i];
+    if (c >= 'A' && c <= 'Z') return font_glyph((char)(c - 'A' + 'a'));
     return NULL;
 }
 
@@ -351,7 +353,30 @@ static void box_add(double lo[3], double hi[3], const double x[3]) {
     }
 }
 
-/* Sample points of the arm over its range of motion: the mesh vertices (every vertex, up to 5000 per
+/* the drawn arrow of force f [N] at point a ends at tip: 1 cm/N up to 25 cm (a if f is 0) */
+static void arrow_tip(const double a[3], const double f[3], double tip[3]) {
+    double mag = v3_norm(f);
+    v3_copy(tip, a);
+    if (mag > 1e-9 && isfinite(mag)) v3_madd(tip, a, f, fmin(RENDER_LOAD_M_PER_N * mag, RENDER_LOAD_MAX_LEN) / mag);
+}
+
+/* the largest force [N, world] a load's profile reaches: its full force, or the table row of
+ * largest magnitude */
+static void load_peak(const LoadDef *l, double f[3]) {
+    v3_copy(f, l->force);
+    if (l->profile != LOAD_TABLE || !l->table) return;
+    double best = -1.0;
+    for (int r = 0; r < l->ntable; r++) {
+        const double *row = l->table + 4 * r + 1;
+        if (v3_norm(row) > best) {
+            best = v3_norm(row);
+            v3_copy(f, row);
+        }
+    }
+}
+
+/* Sample points of the arm over its range of motion (and the load arrows' tips at each load's
+ * peak force): the mesh vertices (every vertex, up to 5000 per
  * body) at 9 flexion angles from flexion_min to flexion_max and pronation_min, 0 and
  * pronation_max, placed by the arm's kinematics (kinematics.h, as sim_set_coordinates places
  * them). With rel = 1 each point is taken relative to its pose's trochlea-DRUJ midpoint (the
@@ -367,6 +392,7 @@ static int arm_samples(const ElbowModel *m, int rel, double **out, int *meshed) 
         if (me->nvertices > 0 && me->vertices) per_pose += (me->nvertices + stride - 1) / stride;
     }
     *meshed = per_pose > 0;
+    if (per_pose > 0) per_pose += m->nloads;
     int cap = per_pose > 0 ? 27 * per_pose : 1, n = 0;
     double *p = malloc((size_t)cap * 3 * sizeof *p);
     *out = p;
@@ -407,6 +433,15 @@ static int arm_samples(const ElbowModel *m, int rel, double **out, int *meshed) 
                     v3_add(w, w, P.t[i]);
                     v3_sub(w, w, c);
                 }
+            }
+            for (int k = 0; k < m->nloads && n < cap; k++) { /* the load arrows' tips at full force */
+                double f[3], w[3];
+                load_peak(&m->loads[k], f);
+                m3_mulv(w, P.R[m->loads[k].body], m->loads[k].point);
+                v3_add(w, w, P.t[m->loads[k].body]);
+                arrow_tip(w, f, p + 3 * n);
+                v3_sub(p + 3 * n, p + 3 * n, c);
+                n++;
             }
         }
     }
@@ -538,6 +573,8 @@ double render_fit_distance(const ElbowModel *m, const RenderDef *r) {
     return d;
 }
 
+static void load_now(const ElbowModel *m, const SimState *s, int k, double f[3]);
+
 /* framing: pose: the named view (front, side, top) fitted to the mesh vertices of the current
  * pose (every vertex, up to 5000 per body), from the range-of-motion target; the distance is refitted unless
  * the RenderDef gives one */
@@ -550,9 +587,16 @@ static void frame_pose(Renderer *rd, const ElbowModel *m, const SimState *s) {
             n += (m->meshes[i].nvertices + stride - 1) / stride;
         }
     if (n == 0) return;
+    n += m->nloads;
     double *p = malloc((size_t)n * 3 * sizeof *p);
     if (!p) return;
     int k = 0;
+    for (int l = 0; l < m->nloads; l++) { /* the load arrows drawn in this frame */
+        double f[3], a[3];
+        load_now(m, s, l, f);
+        sim_point_world(s, m->loads[l].body, m->loads[l].point, a);
+        if (finite3(a) && finite3(f)) arrow_tip(a, f, p + 3 * k++);
+    }
     for (int i = 0; i < m->nbodies; i++) {
         const Mesh *me = &m->meshes[i];
         if (me->nvertices <= 0 || !me->vertices) continue;
