@@ -11,6 +11,11 @@ target_link_libraries(elbow_bench PRIVATE elbowsim_static)
 target_compile_definitions(elbow_bench PRIVATE ELBOWSIM_EXE="$<TARGET_FILE:elbowsim>"
   ELBOW_BENCH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 add_dependencies(elbow_bench elbowsim)
+# anti-aliasing and framing frame rates (issue 17): build/bench/elbow_bench_render_aa [frames]
+add_executable(elbow_bench_render_aa bench_render_aa.c)
+set_target_properties(elbow_bench_render_aa PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(elbow_bench_render_aa PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(elbow_bench_render_aa PRIVATE elbowsim_static)
 endif()
 
 # static optimisation per frame (issue 15): build/bench/elbow_bench_staticopt [frames]

@@ -527,7 +527,8 @@ static void fit_view(const double *p, int n, const RenderDef *r, const int box[4
         double k = fmax((x1 - x0) / (xr - xl), (y1 - y0) / (yt - yb));
         if (!shift) /* the target stays put: the farthest side from it decides */
             k = fmax(fmax(x1 / xr, x0 / xl), fmax(y1 / yt, y0 / yb));
-        if ((!fit_d || fabs(k - 1.0) < 1e-7) && (!shift || (fabs(dx) < 1e-7 && fabs(dy) < 1e-7))) it = 39; /* converged */
+        /* converged to well under a pixel (NDC 1e-4 = 0.03 px at 640) */
+        if ((!fit_d || fabs(k - 1.0) < 1e-4) && (!shift || (fabs(dx) < 1e-4 && fabs(dy) < 1e-4))) it = 39;
         if (shift) {
             v3_madd(target, target, s, dx * D * tv * aspect);
             v3_madd(target, target, u, dy * D * tv);
