@@ -346,7 +346,7 @@ static int same_fields(const SchemaSection *s, const void *a, const void *b, con
 static int enum_arrays_are_shared(const SchemaSection *s) {
     const char *const *shared[] = {humeroulnar_names, load_profile_names, muscle_law_names, coordinate_names,
                                    camera_view_names, wrap_kind_names, hill_flv_tendon_names,
-                                   mesh_coordinates_names, mass_mesh_names};
+                                   mesh_coordinates_names, mass_mesh_names, framing_names};
     for (int i = 0; i < s->nkeys; i++) {
         const SchemaKey *k = &s->keys[i];
         if (k->type == SCHEMA_ENUM) {
