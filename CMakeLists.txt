@@ -16,6 +16,10 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
+option(ELBOW_WITH_HDF5 "timeseries.h5 output (output.format: [hdf5], src/output_hdf5.c)" ON)
+if(ELBOW_WITH_HDF5)
+  pkg_check_modules(HDF5  REQUIRED IMPORTED_TARGET hdf5) # Debian libhdf5-dev (serial)
+endif()
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -91,8 +95,14 @@ elbow_layer(elbow_io
   src/mesh.c        # assimp import and mesh topology checks
   src/model_meshes.c # model_finalize: load the meshes, then model_derive (core)
   src/output.c      # run folder, CSV, metadata
+  src/numfmt.c      # shortest round-trip text of a double (the CSV's numbers)
+  $<IF:$<BOOL:${ELBOW_WITH_HDF5}>,src/output_hdf5.c,src/output_hdf5_off.c> # timeseries.h5
 )
 target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG)
+if(ELBOW_WITH_HDF5)
+  target_link_libraries(elbow_io_obj PUBLIC PkgConfig::HDF5)
+  target_compile_definitions(elbow_io_obj PUBLIC ELBOW_HAVE_HDF5)
+endif()
 
 # OSMesa only: never find_package(OpenGL); linking libGL/libOpenGL before OSMesa turns every
 # GL call into a silent no-op (render_create detects it: GL_RENDERER is NULL).
@@ -157,6 +167,9 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
 set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
+if(ELBOW_WITH_HDF5)
+  string(APPEND ELBOW_PC_REQUIRES_PRIVATE " hdf5")
+endif()
 if(ELBOW_WITH_RENDER)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()
@@ -186,6 +199,7 @@ if(ELBOW_BUILD_TESTS)
     add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endfunction()
   elbow_add_test(test_muscle)
+  elbow_add_test(test_numfmt)
   elbow_add_test(test_muscle_law)
   elbow_add_test(test_degroote)
   elbow_add_test(test_mesh)
@@ -202,6 +216,9 @@ if(ELBOW_BUILD_TESTS)
   elbow_add_test(test_reactions)
   elbow_add_test(test_invdyn)
   elbow_add_test(test_staticopt)
+  if(ELBOW_WITH_HDF5)
+    add_test(NAME test_hdf5 COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_hdf5.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
+  endif()
   add_test(NAME test_include_graph COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_include_graph.sh)
   add_test(NAME test_schema_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_schema_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md)
   # the core alone links with ODE and libm only (no io, viz or app symbol reachable)

@@ -17,7 +17,7 @@
 
 static void usage(FILE *f) {
     fprintf(f,
-            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--allow-large]\n"
+            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--format csv,hdf5] [--allow-large]\n"
             "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
             "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
@@ -35,6 +35,7 @@ static void usage(FILE *f) {
             "  --video also assemble frames.mp4 with ffmpeg, if installed\n"
             "  --no-plots skip the PNG figures (made by default next to timeseries.csv)\n"
             "  --allow-large run even if the estimated output is larger than the free disk space\n"
+            "  --format csv,hdf5 the time-series files (output.format): timeseries.csv, timeseries.h5\n"
             "  inverse-dynamics  net flexion/pronation moments of a motion (and the joint reactions)\n"
             "  static-opt        muscle activations minimising sum a^P (default 2) for those moments;\n"
             "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
@@ -59,6 +60,33 @@ static int stdout_checked(int rc) {
 }
 
 static int real_main(int argc, char **argv);
+
+/* --format csv,hdf5 -> "output.format=[csv, hdf5]" (the scene key it overrides); 0, or a
+ * usage message and -1 */
+static int format_set_from_list(const char *list, char *out, size_t cap) {
+    static const char *const names[] = {"csv", "hdf5", "sto"};
+    if (!list || !list[0]) {
+        fprintf(stderr, "elbowsim: --format takes a comma list of csv, hdf5, sto (e.g. --format csv,hdf5)\n");
+        return -1;
+    }
+    size_t n = (size_t)snprintf(out, cap, "output.format=[");
+    for (const char *p = list; *p;) {
+        size_t len = strcspn(p, ",");
+        int known = 0;
+        for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+            if (len == strlen(names[k]) && !strncmp(p, names[k], len)) known = 1;
+        if (!known || n + len + 4 >= cap) {
+            fprintf(stderr, "elbowsim: --format: '%.*s' is not a format (csv, hdf5, sto; comma-separated, e.g. --format csv,hdf5)\n",
+                    (int)len, p);
+            return -1;
+        }
+        n += (size_t)snprintf(out + n, cap - n, "%s%.*s", n > 15 ? ", " : "", (int)len, p);
+        p += len;
+        if (*p == ',') p++;
+    }
+    snprintf(out + n, cap - n, "]");
+    return 0;
+}
 
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
@@ -201,9 +229,13 @@ static int real_main(int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
+    static char format_set[128]; /* --format a,b -> "output.format=[a, b]", applied after every --set */
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+        if (!strcmp(a, "--format") || !strncmp(a, "--format=", 9)) {
+            const char *v = a[8] == '=' ? a + 9 : (i + 1 < argc ? argv[++i] : NULL);
+            if (format_set_from_list(v, format_set, sizeof format_set)) return ELBOW_EXIT_USAGE;
+        } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) {
                 fprintf(stderr, "elbowsim: --set needs key.path=value\n");
@@ -251,6 +283,13 @@ static int real_main(int argc, char **argv) {
             fprintf(stderr, "elbowsim: one scene file at a time (got '%s' and '%s')\n", scene, a);
             return ELBOW_EXIT_USAGE;
         }
+    }
+    if (format_set[0]) {
+        if (noverrides >= MAX_OVERRIDES) {
+            fprintf(stderr, "elbowsim: at most %d --set overrides\n", MAX_OVERRIDES);
+            return ELBOW_EXIT_USAGE;
+        }
+        overrides[noverrides++] = format_set;
     }
     if (!scene) {
         fprintf(stderr, "elbowsim: %s needs a scene file\n", cmd);

@@ -179,10 +179,16 @@ typedef struct {
     int video;                 /* assemble frames.mp4 with ffmpeg (also --video) */
 } RenderDef;
 
+/* the time-series files a run writes (output.format, --format): timeseries.csv,
+ * timeseries.h5 (HDF5) and timeseries.sto (OpenSim storage) */
+typedef enum { OUTPUT_FORMAT_CSV = 0, OUTPUT_FORMAT_HDF5, OUTPUT_FORMAT_STO, OUTPUT_FORMAT_COUNT } OutputFormatKind;
+extern const char *const output_format_names[OUTPUT_FORMAT_COUNT]; /* csv, hdf5, sto */
+
 typedef struct {
     char root[ELBOW_PATH_MAX]; /* output root folder ("out") */
     char name[ELBOW_NAME_MAX]; /* run folder name under root (default: scene file stem) */
     int record_every;          /* write a CSV row every N steps */
+    unsigned formats;          /* output.format: bit (1u << OutputFormatKind) per time-series file */
 } OutputDef;
 
 #define ELBOW_MAX_SWEEP 64

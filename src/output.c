@@ -16,6 +16,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "numfmt.h"
+#include "output_hdf5.h"
 #include "scene.h"
 #include "vec3.h"
 
@@ -424,46 +426,56 @@ int output_check_space(const char *root, const OutputEstimate *e, ElbowError *er
 
 /* ---------------------------------------------------------------------- CSV --- */
 
+const char *const output_group_names[OUTPUT_GROUP_COUNT] = {"time", "joint", "residuals", "loads",
+                                                            "muscles", "energy", "reactions"};
+
 /* appends a column; names are formatted only when cols is given */
-static void column(OutputColumn *cols, int cap, int *n, const char *format, const char *a, const char *b,
-                   const char *c) {
+static void column(OutputColumn *cols, int cap, int *n, OutputGroup group, const char *unit, const char *a,
+                   const char *b, const char *c) {
     if (cols && *n < cap) {
         snprintf(cols[*n].name, sizeof cols[*n].name, "%s%s%s", a, b ? b : "", c ? c : "");
-        cols[*n].format = format;
+        cols[*n].group = group;
+        cols[*n].unit = unit;
     }
     (*n)++;
 }
 
 int output_columns(const ElbowModel *m, OutputColumn *cols, int cap) {
-    static const char *const head[] = {"time_s", "flexion_deg", "pronation_deg", "flexion_rate_deg_s",
-                                       "pronation_rate_deg_s", "forearm_elevation_deg", "eq3_humeroradial_gap_m",
-                                       "eq4_humeroulnar_gap_m", "eq5_radioulnar_gap_m", "eq6_ulna_axial_rotation_rad"};
-    static const char *const head_format[] = {"%.6f", "%.9g", "%.9g", "%.9g", "%.9g", "%.9g", "%.6g", "%.6g", "%.6g", "%.6g"};
+    static const char *const joint_cols[] = {"flexion_deg", "pronation_deg", "flexion_rate_deg_s",
+                                             "pronation_rate_deg_s", "forearm_elevation_deg"};
+    static const char *const joint_units[] = {"deg", "deg", "deg/s", "deg/s", "deg"};
+    static const char *const residual_cols[] = {"eq3_humeroradial_gap_m", "eq4_humeroulnar_gap_m",
+                                                "eq5_radioulnar_gap_m", "eq6_ulna_axial_rotation_rad"};
+    static const char *const residual_units[] = {"m", "m", "m", "rad"};
     static const char *const load_cols[] = {"_fx_N", "_fy_N", "_fz_N"};
     static const char *const muscle_cols[] = {"_tension_N", "_length_m", "_speed_m_s", "_activation", "_voltage_mV",
                                               "_moment_arm_flexion_m", "_moment_arm_pronation_m"};
-    static const char *const muscle_format[] = {"%.9g", "%.9g", "%.9g", "%.6g", "%.6g", "%.6g", "%.6g"};
+    static const char *const muscle_units[] = {"N", "m", "m/s", "1", "mV", "m", "m"};
     static const char *const tail[] = {"kinetic_energy_J", "potential_energy_J", "work_in_J", "energy_balance_J"};
     static const char *const reaction_cols[] = {"_fx_N", "_fy_N", "_fz_N", "_compression_N", "_ap_shear_N",
                                                 "_ml_shear_N", "_force_N"};
     int n = 0;
-    for (int k = 0; k < 10; k++) column(cols, cap, &n, head_format[k], head[k], NULL, NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_TIME, "s", "time_s", NULL, NULL);
+    for (int k = 0; k < 5; k++) column(cols, cap, &n, OUTPUT_GROUP_JOINT, joint_units[k], joint_cols[k], NULL, NULL);
+    for (int k = 0; k < 4; k++)
+        column(cols, cap, &n, OUTPUT_GROUP_RESIDUALS, residual_units[k], residual_cols[k], NULL, NULL);
     for (int i = 0; i < m->nloads; i++)
-        for (int k = 0; k < 3; k++) column(cols, cap, &n, "%.9g", "load_", m->loads[i].name, load_cols[k]);
+        for (int k = 0; k < 3; k++) column(cols, cap, &n, OUTPUT_GROUP_LOADS, "N", "load_", m->loads[i].name, load_cols[k]);
     for (int i = 0; i < m->nmuscles; i++)
-        for (int k = 0; k < 7; k++) column(cols, cap, &n, muscle_format[k], m->muscles[i].name, muscle_cols[k], NULL);
-    for (int k = 0; k < 4; k++) column(cols, cap, &n, "%.9g", tail[k], NULL, NULL);
+        for (int k = 0; k < 7; k++)
+            column(cols, cap, &n, OUTPUT_GROUP_MUSCLES, muscle_units[k], m->muscles[i].name, muscle_cols[k], NULL);
+    for (int k = 0; k < 4; k++) column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", tail[k], NULL, NULL);
     /* joint reactions (reactions.h): in the hinge formulation the elbow hinge carries the
      * humeroulnar and humeroradial load together and the radius pivot replaces the DRUJ, so
      * those columns are named for what they hold; the humeroradial ones are NaN */
     int hinge = m->elbow.humeroulnar == HUMEROULNAR_HINGE;
     const char *joint[3] = {hinge ? "elbow_hinge" : "humeroulnar", "humeroradial", hinge ? "radius_pivot" : "druj"};
     for (int j = 0; j < 3; j++)
-        for (int k = 0; k < 7; k++) column(cols, cap, &n, "%.9g", joint[j], reaction_cols[k], NULL);
-    column(cols, cap, &n, "%.9g", "ulna_axial_moment_Nm", NULL, NULL);
-    column(cols, cap, &n, "%.9g", "flexion_stop_moment_Nm", NULL, NULL);
-    column(cols, cap, &n, "%.9g", "pronation_stop_moment_Nm", NULL, NULL);
-    column(cols, cap, &n, "%.6g", "humeroradial_share", NULL, NULL);
+        for (int k = 0; k < 7; k++) column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N", joint[j], reaction_cols[k], NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N m", "ulna_axial_moment_Nm", NULL, NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N m", "flexion_stop_moment_Nm", NULL, NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N m", "pronation_stop_moment_Nm", NULL, NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "1", "humeroradial_share", NULL, NULL);
     return n;
 }
 
@@ -516,31 +528,57 @@ void output_row_values(const SimState *s, double *out) {
     *out++ = r->humeroradial_share;
 }
 
+size_t output_format_row(const double *values, int n, char *line) {
+    char *p = line;
+    for (int k = 0; k < n; k++) {
+        p += numfmt_double(values[k], p);
+        *p++ = ',';
+    }
+    if (n) p[-1] = '\n';
+    else *p++ = '\n';
+    return (size_t)(p - line);
+}
+
 int output_row(RunOutput *o, const SimState *s) {
-    FILE *f = o->csv;
-    if (!f || !o->values) return -1;
+    if (!o->values || (!o->csv && !o->h5)) return -1;
     output_row_values(s, o->values);
-    for (int k = 0; k < o->ncolumns; k++) {
-        if (k) fputc(',', f);
-        fprintf(f, o->columns[k].format, o->values[k]);
-    }
-    fputc('\n', f);
     o->rows++;
-    /* a failed buffer flush sets the stream's error flag (and errno, which is kept) */
-    if (ferror(f)) {
-        if (!o->write_errno) o->write_errno = errno ? errno : EIO;
-        return -1;
+    int rc = 0;
+    if (o->csv) {
+        FILE *f = o->csv;
+        size_t len = output_format_row(o->values, o->ncolumns, o->line);
+        fwrite(o->line, 1, len, f);
+        /* a failed buffer flush sets the stream's error flag (and errno, which is kept) */
+        if (ferror(f)) {
+            if (!o->write_errno) o->write_errno = errno ? errno : EIO;
+            rc = -1;
+        }
     }
-    return 0;
+    if (o->h5 && output_h5_row(o->h5, o->values)) rc = -1;
+    return rc;
 }
 
 int output_sync(RunOutput *o, ElbowError *err) {
-    if (!o->csv) return 0;
-    errno = 0;
-    if (fflush(o->csv) != 0 && !o->write_errno) o->write_errno = errno ? errno : EIO;
-    if (ferror(o->csv) && !o->write_errno) o->write_errno = EIO;
-    if (!o->write_errno) return 0;
-    return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", o->csv_path, strerror(o->write_errno));
+    if (o->csv) {
+        errno = 0;
+        if (fflush(o->csv) != 0 && !o->write_errno) o->write_errno = errno ? errno : EIO;
+        if (ferror(o->csv) && !o->write_errno) o->write_errno = EIO;
+        if (o->write_errno)
+            return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", o->csv_path, strerror(o->write_errno));
+    }
+    if (o->h5) return output_h5_check(o->h5, err);
+    return 0;
+}
+
+static void free_row_buffers(RunOutput *o) {
+    free(o->csv_buffer);
+    o->csv_buffer = NULL;
+    free(o->line);
+    o->line = NULL;
+    free(o->columns);
+    o->columns = NULL;
+    free(o->values);
+    o->values = NULL;
 }
 
 int output_close_csv(RunOutput *o, ElbowError *err) {
@@ -551,12 +589,12 @@ int output_close_csv(RunOutput *o, ElbowError *err) {
             rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", o->csv_path, strerror(errno));
         o->csv = NULL;
     }
-    free(o->csv_buffer);
-    o->csv_buffer = NULL;
-    free(o->columns);
-    o->columns = NULL;
-    free(o->values);
-    o->values = NULL;
+    if (o->h5) {
+        ElbowError herr = {0, ""};
+        if (output_h5_close(o->h5, &herr) && !rc) rc = elbow_fail(err, herr.code, "%s", herr.msg);
+        o->h5 = NULL;
+    }
+    free_row_buffers(o);
     return rc;
 }
 
@@ -577,37 +615,46 @@ int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", path, strerror(e ? e : EIO));
     }
-    snprintf(o->csv_path, sizeof o->csv_path, "%s/timeseries.csv", o->folder.tmp_dir);
-    o->csv = output_fopen_new(o->csv_path);
-    if (!o->csv) {
-        e = errno;
-        output_abort(o);
-        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", o->csv_path, strerror(e));
-    }
-    o->csv_buffer = malloc(CSV_BUFFER_BYTES);
-    if (o->csv_buffer) setvbuf(o->csv, o->csv_buffer, _IOFBF, CSV_BUFFER_BYTES);
+    o->formats = m->output.formats ? m->output.formats : 1u << OUTPUT_FORMAT_CSV;
     o->ncolumns = output_columns(m, NULL, 0);
     o->columns = calloc((size_t)o->ncolumns, sizeof *o->columns);
     o->values = calloc((size_t)o->ncolumns, sizeof *o->values);
-    if (!o->columns || !o->values) {
+    o->line = malloc((size_t)o->ncolumns * NUMFMT_MAX + 2);
+    if (!o->columns || !o->values || !o->line) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     }
     output_columns(m, o->columns, o->ncolumns);
-    for (int k = 0; k < o->ncolumns; k++) fprintf(o->csv, "%s%s", k ? "," : "", o->columns[k].name);
-    fputc('\n', o->csv);
+    if (o->formats & (1u << OUTPUT_FORMAT_CSV)) {
+        snprintf(o->csv_path, sizeof o->csv_path, "%s/timeseries.csv", o->folder.tmp_dir);
+        o->csv = output_fopen_new(o->csv_path);
+        if (!o->csv) {
+            e = errno;
+            output_abort(o);
+            return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", o->csv_path, strerror(e));
+        }
+        o->csv_buffer = malloc(CSV_BUFFER_BYTES);
+        if (o->csv_buffer) setvbuf(o->csv, o->csv_buffer, _IOFBF, CSV_BUFFER_BYTES);
+        for (int k = 0; k < o->ncolumns; k++) fprintf(o->csv, "%s%s", k ? "," : "", o->columns[k].name);
+        fputc('\n', o->csv);
+    }
+    if (o->formats & (1u << OUTPUT_FORMAT_HDF5)) {
+        char h5path[ELBOW_PATH_MAX + 200];
+        snprintf(h5path, sizeof h5path, "%s/timeseries.h5", o->folder.tmp_dir);
+        if (output_h5_open(&o->h5, h5path, o->columns, o->ncolumns, err)) {
+            output_abort(o);
+            return err->code;
+        }
+    }
     return 0;
 }
 
 void output_abort(RunOutput *o) {
     if (o->csv) fclose(o->csv);
     o->csv = NULL;
-    free(o->csv_buffer);
-    o->csv_buffer = NULL;
-    free(o->columns);
-    o->columns = NULL;
-    free(o->values);
-    o->values = NULL;
+    if (o->h5) output_h5_close(o->h5, NULL);
+    o->h5 = NULL;
+    free_row_buffers(o);
     output_folder_abort(&o->folder);
 }
 
@@ -652,7 +699,10 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
             else fputs("null}\n", f);
         }
     }
-    fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
+    fprintf(f, "files:\n");
+    if (o->formats & (1u << OUTPUT_FORMAT_CSV)) fprintf(f, "  timeseries: timeseries.csv\n");
+    if (o->formats & (1u << OUTPUT_FORMAT_HDF5)) fprintf(f, "  timeseries_hdf5: timeseries.h5\n");
+    fprintf(f, "  scene: scene.resolved.yaml\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {
         free(body);

@@ -20,6 +20,7 @@
 
 #include "errors.h"
 #include "model.h"
+#include "output_columns.h"
 #include "sim.h"
 
 /* the marker line of metadata.yaml in every folder elbowsim makes */
@@ -34,12 +35,7 @@ typedef struct {
     char kind[8];                       /* "run" or "sweep" */
 } RunFolder;
 
-/* one column of timeseries.csv: its name (with its unit) and the printf format of its value */
-#define OUTPUT_COLUMN_NAME_MAX 96
-typedef struct {
-    char name[OUTPUT_COLUMN_NAME_MAX];
-    const char *format; /* e.g. "%.9g" */
-} OutputColumn;
+/* the columns (OutputColumn, OutputGroup) are in output_columns.h */
 
 /* The one description of timeseries.csv's columns, used by the CSV writer and the public API:
  * fills cols[0..cap) (cols may be NULL) and returns the number of columns of model m. */
@@ -47,9 +43,14 @@ int output_columns(const ElbowModel *m, OutputColumn *cols, int cap);
 /* the row of state s, unformatted, in output_columns' order (out holds output_columns(m, NULL, 0)) */
 void output_row_values(const SimState *s, double *out);
 
+struct OutputH5; /* output_hdf5.c */
+
 typedef struct {
     RunFolder folder;               /* root, final_dir, tmp_dir, done_dir */
-    FILE *csv;                      /* time series */
+    unsigned formats;               /* OutputDef.formats: which of the files below are written */
+    FILE *csv;                      /* time series (NULL when csv is not among the formats) */
+    char *line;                     /* one CSV row of text, allocated once */
+    struct OutputH5 *h5;            /* timeseries.h5, or NULL */
     char *csv_buffer;               /* stdio buffer, allocated once */
     int ncolumns;                   /* output_columns() */
     OutputColumn *columns;          /* [ncolumns], allocated once by output_open */
@@ -91,7 +92,7 @@ typedef struct {
     double total_bytes;
 } OutputEstimate;
 
-#define OUTPUT_BYTES_PER_VALUE 10.0 /* a number and its comma (scenes/biceps_impulse.yaml: 9.5) */
+#define OUTPUT_BYTES_PER_VALUE 20.0 /* a shortest round-trip number and its comma (scenes/elbow.yaml: 20.2) */
 #define OUTPUT_PNG_RATIO 20.0       /* raw RGB bytes per PNG byte (shipped scenes at 640x480: ~30) */
 
 /* the estimate for a finalized model (frames: 1 if frames will be rendered) */
@@ -104,12 +105,15 @@ int output_check_space(const char *root, const OutputEstimate *e, ElbowError *er
  * final folder elbowsim did not make even with force) and writes the marker metadata.yaml,
  * the resolved scene and the CSV header */
 int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err);
-/* one CSV row of the current state; -1 once a write failed (see output_sync) */
+/* one row of the current state in every file; -1 once a write failed (see output_sync) */
 int output_row(RunOutput *o, const SimState *s);
 /* flushes the CSV; 0, or ELBOW_EXIT_OUTPUT with the file and strerror once any write failed */
 int output_sync(RunOutput *o, ElbowError *err);
 /* flushes and closes the CSV (idempotent); 0 or ELBOW_EXIT_OUTPUT */
 int output_close_csv(RunOutput *o, ElbowError *err);
+/* the bytes of one CSV row of values[0..n) (numfmt_double, ',' between, '\n' at the end)
+ * into line (n * NUMFMT_MAX + 1 bytes); returns the length */
+size_t output_format_row(const double *values, int n, char *line);
 /* closes the CSV, writes metadata.yaml, moves the folder into place (a write failure makes
  * the run "failed": it goes to <name>.failed with ELBOW_EXIT_OUTPUT) */
 int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const RunSummary *sum,

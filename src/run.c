@@ -387,7 +387,10 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     if (opt->write_output && opt->plots && !plot_available() && !opt->quiet)
         fprintf(stderr, "elbowsim: warning: this elbowsim was built without plotting (-DELBOW_WITH_PLOT=OFF): "
                         "the run has no figures\n");
-    if (opt->write_output && opt->plots && plot_available() && !write_failed && err->code != ELBOW_EXIT_OUTPUT) {
+    int has_csv = (m->output.formats & (1u << OUTPUT_FORMAT_CSV)) != 0; /* the figures read it */
+    if (opt->write_output && opt->plots && plot_available() && !has_csv && !opt->quiet)
+        fprintf(stderr, "elbowsim: note: no figures: they are drawn from timeseries.csv, and output.format has no csv\n");
+    if (opt->write_output && opt->plots && plot_available() && has_csv && !write_failed && err->code != ELBOW_EXIT_OUTPUT) {
         ElbowError perr = {0, ""};
         int prc = plot_run(out.folder.tmp_dir, &perr);
         if (prc == ELBOW_EXIT_INTERRUPTED) {
@@ -446,8 +449,10 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
                RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
         if (res->out_dir[0])
-            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
-                   opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "");
+            printf("  outputs: %s/ (%s%sscene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
+                   has_csv ? "timeseries.csv, " : "",
+                   m->output.formats & (1u << OUTPUT_FORMAT_HDF5) ? "timeseries.h5, " : "",
+                   opt->plots && has_csv ? ", *.png plots" : "", frame ? ", frames/" : "");
         if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     return run_model_end(m, s, err->code);

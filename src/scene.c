@@ -765,6 +765,40 @@ static int read_experiment(Walk *w, ElbowModel *m, SNode *root) {
     return 0;
 }
 
+/* output.format: a list of csv | hdf5 | sto (or one of them alone), each at most once */
+static int read_output_format(Walk *w, ElbowModel *m, SNode *o) {
+    SNode *f = take(o, "format");
+    if (!f) return 0;
+    const char *expected = "a list of csv, hdf5, sto, e.g. [csv, hdf5]";
+    if (f->kind != SN_SEQ && f->kind != SN_SCALAR)
+        return fail_at(w, f, "format", "expected %s, got %s", expected, kind_name(f));
+    if (f->kind == SN_SEQ && stree_count(f) < 1)
+        return fail_at(w, f, "format", "expected %s, got an empty list (a run writes at least one time series)", expected);
+    unsigned formats = 0;
+    const SNode *first = f->kind == SN_SEQ ? f->child : f;
+    int k = 0;
+    for (const SNode *c = first; c; c = f->kind == SN_SEQ ? c->next : NULL, k++) {
+        char key[32];
+        snprintf(key, sizeof key, f->kind == SN_SEQ ? "format[%d]" : "format", k);
+        int kind = -1;
+        if (c->kind == SN_SCALAR)
+            for (int j = 0; j < OUTPUT_FORMAT_COUNT; j++)
+                if (!strcmp(c->text, output_format_names[j])) kind = j;
+        if (kind < 0)
+            return fail_at(w, c, key, "expected one of csv, hdf5, sto, got %s", c->kind == SN_SCALAR ? c->text : kind_name(c));
+        if (formats & (1u << kind)) return fail_at(w, c, key, "%s is listed twice", c->text);
+        if (kind == OUTPUT_FORMAT_STO)
+            return fail_at(w, c, key, "sto (OpenSim storage) is not written by this build; use csv or hdf5");
+#ifndef ELBOW_HAVE_HDF5
+        if (kind == OUTPUT_FORMAT_HDF5)
+            return fail_at(w, c, key, "hdf5 is not available: this elbowsim was built with ELBOW_WITH_HDF5=OFF");
+#endif
+        formats |= 1u << kind;
+    }
+    m->output.formats = formats;
+    return 0;
+}
+
 static int read_output(Walk *w, ElbowModel *m, SNode *root) {
     SNode *o;
     if (get_map(w, root, "output", &o)) return w->err->code;
@@ -772,6 +806,7 @@ static int read_output(Walk *w, ElbowModel *m, SNode *root) {
     char saved[512];
     push(w, "output", saved, sizeof saved);
     if (read_section(w, m, &scene_output_schema, o, &m->output)) return w->err->code;
+    if (read_output_format(w, m, o)) return w->err->code;
     pop(w, saved);
     return 0;
 }
@@ -989,6 +1024,16 @@ static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const Schema
             return write_named(f, &scene_muscle_schema, m->muscles, sizeof m->muscles[0], m->nmuscles, indent + 2, &wr);
         fputc('\n', f);
         return schema_write(f, &scene_elbow_schema, &m->elbow, indent + 2, 0, &wr);
+    }
+    if (s == &scene_output_schema) { /* format */
+        fputs(" [", f);
+        for (int j = 0, first = 1; j < OUTPUT_FORMAT_COUNT; j++)
+            if (m->output.formats & (1u << j)) {
+                fprintf(f, "%s%s", first ? "" : ", ", output_format_names[j]);
+                first = 0;
+            }
+        fputs("]\n", f);
+        return 0;
     }
     if (s == &scene_experiment_schema) {
         if (!strcmp(n, "loads")) return write_named(f, &scene_load_schema, m->loads, sizeof m->loads[0], m->nloads, indent + 2, &wr);

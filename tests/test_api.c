@@ -17,6 +17,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "numfmt.h"
+#include "output.h"
 #include "run.h"
 #include "test.h"
 
@@ -211,29 +213,36 @@ static int test_reset_is_bit_identical(void) {
     return 0;
 }
 
-/* the API's state formatted exactly as output.c's output_row prints a CSV row */
+/* the API's state formatted exactly as output.c's output_row prints a CSV row (the shortest
+ * round-trip text of each double, output_format_row: equal text is equal doubles) */
 static void api_row(const elbowsim_model *m, elbowsim_sim *s, char *out, size_t n) {
     ElbowState st;
     elbowsim_sim_state(s, &st);
-    int len = snprintf(out, n, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g", st.time,
-                       RAD2DEG_(st.flexion), RAD2DEG_(st.pronation), RAD2DEG_(st.flexion_rate),
-                       RAD2DEG_(st.pronation_rate), RAD2DEG_(st.forearm_elevation), st.residual_eq3,
-                       st.residual_eq4, st.residual_eq5, st.residual_eq6);
+    static double v[4096];
+    int k = 0;
+    double head[] = {st.time, RAD2DEG_(st.flexion), RAD2DEG_(st.pronation), RAD2DEG_(st.flexion_rate),
+                     RAD2DEG_(st.pronation_rate), RAD2DEG_(st.forearm_elevation), st.residual_eq3,
+                     st.residual_eq4, st.residual_eq5, st.residual_eq6};
+    for (int j = 0; j < 10; j++) v[k++] = head[j];
     for (int i = 0; i < elbowsim_model_count(m, ELBOWSIM_LOAD); i++) {
         double f[3];
         elbowsim_sim_load_force(s, i, f);
-        len += snprintf(out + len, n - (size_t)len, ",%.9g,%.9g,%.9g", f[0], f[1], f[2]);
+        for (int j = 0; j < 3; j++) v[k++] = f[j];
     }
+    static const int q[] = {ELBOWSIM_TENSION, ELBOWSIM_LENGTH, ELBOWSIM_SPEED, ELBOWSIM_ACTIVATION,
+                            ELBOWSIM_VOLTAGE, ELBOWSIM_MOMENT_ARM_FLEXION, ELBOWSIM_MOMENT_ARM_PRONATION};
     for (int i = 0; i < elbowsim_model_count(m, ELBOWSIM_MUSCLE); i++)
-        len += snprintf(out + len, n - (size_t)len, ",%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g",
-                        elbowsim_sim_muscle(s, ELBOWSIM_TENSION, i),
-                        elbowsim_sim_muscle(s, ELBOWSIM_LENGTH, i), elbowsim_sim_muscle(s, ELBOWSIM_SPEED, i),
-                        elbowsim_sim_muscle(s, ELBOWSIM_ACTIVATION, i),
-                        elbowsim_sim_muscle(s, ELBOWSIM_VOLTAGE, i),
-                        elbowsim_sim_muscle(s, ELBOWSIM_MOMENT_ARM_FLEXION, i),
-                        elbowsim_sim_muscle(s, ELBOWSIM_MOMENT_ARM_PRONATION, i));
-    snprintf(out + len, n - (size_t)len, ",%.9g,%.9g,%.9g,%.9g\n", st.kinetic_energy, st.potential_energy,
-             st.work, st.energy_balance);
+        for (int j = 0; j < 7; j++) v[k++] = elbowsim_sim_muscle(s, q[j], i);
+    v[k++] = st.kinetic_energy;
+    v[k++] = st.potential_energy;
+    v[k++] = st.work;
+    v[k++] = st.energy_balance;
+    if ((size_t)k * NUMFMT_MAX + 2 > n) {
+        out[0] = '\0';
+        return;
+    }
+    size_t len = output_format_row(v, k, out);
+    out[len - 1] = '\0'; /* no newline: the caller compares a prefix of the CSV row */
 }
 
 /* runs the scene with run_scene (the CLI's driver) into a temporary root, then steps the
@@ -562,17 +571,6 @@ static int test_warnings(void) {
 /* ------------------------------------------------------- API version 2 --- */
 
 /* the CSV's printf format of a column (output.c's output_row) */
-static const char *column_format(const char *name) {
-    size_t n = strlen(name);
-    static const char *const six[] = {"_activation", "_voltage_mV", "_moment_arm_flexion_m", "_moment_arm_pronation_m"};
-    if (strcmp(name, "time_s") == 0) return "%.6f";
-    if (strncmp(name, "eq", 2) == 0 || strcmp(name, "humeroradial_share") == 0) return "%.6g";
-    for (size_t k = 0; k < sizeof six / sizeof six[0]; k++) {
-        size_t l = strlen(six[k]);
-        if (n > l && strcmp(name + n - l, six[k]) == 0) return "%.6g";
-    }
-    return "%.9g";
-}
 
 /* elbowsim_sim_record with record_every 7 over 0.5 s (500 steps, not a multiple of 7) gives
  * timeseries.csv: the header from elbowsim_model_column_name, every row printed alike */
@@ -621,12 +619,7 @@ static int test_record_matches_run_csv(void) {
     while (fgets(line, sizeof line, f)) {
         ENSURE(r < got);
         len = 0;
-        for (int c = 0; c < nc; c++) {
-            len += (size_t)snprintf(mine + len, sizeof mine - len, "%s", c ? "," : "");
-            len += (size_t)snprintf(mine + len, sizeof mine - len, column_format(elbowsim_model_column_name(m, c)),
-                                    rows[r * nc + c]);
-        }
-        snprintf(mine + len, sizeof mine - len, "\n");
+        mine[output_format_row(rows + r * nc, nc, mine)] = '\0';
         if (strcmp(line, mine) != 0) {
             fprintf(stderr, "row %ld differs:\n csv %s api %s", r, line, mine);
             return 1;

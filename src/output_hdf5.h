@@ -1,0 +1,36 @@
+/* timeseries.h5: the run's time series in HDF5 (libhdf5), one dataset per column group.
+ *
+ * Layout (every dataset float64, chunked CHUNK_ROWS rows, shuffle + deflate level 1):
+ *   /time       [rows]             attribute units = "s"
+ *   /joint      [rows, 5]          flexion, pronation, their rates, forearm elevation
+ *   /residuals  [rows, 4]          eqs. 3-6
+ *   /loads      [rows, 3 x loads]  (absent without loads)
+ *   /muscles    [rows, 7 x muscles]
+ *   /energy     [rows, 4]
+ *   /reactions  [rows, 25]
+ * A 2-D dataset carries the attributes columns (its CSV column names, in order) and units
+ * (one per column; "1" = a pure number); the file carries format = "elbowsim-timeseries 1".
+ * The values are the doubles of timeseries.csv's rows, bit for bit.
+ *
+ * Rows are buffered per group and written CHUNK_ROWS at a time: output_h5_row itself never
+ * allocates; libhdf5 allocates inside the chunk write (once per CHUNK_ROWS rows). The file
+ * is created with H5F_ACC_EXCL (O_EXCL: never through a planted name) in the run's
+ * temporary folder, which is renamed into place with the rest. */
+#ifndef ELBOW_OUTPUT_HDF5_H
+#define ELBOW_OUTPUT_HDF5_H
+
+#include "errors.h"
+#include "output_columns.h"
+
+typedef struct OutputH5 OutputH5;
+
+/* creates path with the datasets for cols[0..ncols) */
+int output_h5_open(OutputH5 **out, const char *path, const OutputColumn *cols, int ncols, ElbowError *err);
+/* appends one row (values in output_columns' order); -1 once a write failed */
+int output_h5_row(OutputH5 *h, const double *values);
+/* 0, or ELBOW_EXIT_OUTPUT with the path once a write failed */
+int output_h5_check(const OutputH5 *h, ElbowError *err);
+/* writes the buffered rows, closes and frees (err may be NULL: abort) */
+int output_h5_close(OutputH5 *h, ElbowError *err);
+
+#endif
