@@ -52,6 +52,7 @@
 #include "model.h"
 #include "model_meshes.h"
 #include "output.h"
+#include "output_hdf5.h"
 #include "path.h"
 #include "render.h"
 #include "run.h"
@@ -397,26 +398,89 @@ static void bench_csv(double nocsv_rate) {
            "(%.0f%% of the step)",
            rows, bytes, bytes > 0 ? (double)bytes / (double)rows : 0.0, 1e6 / med, 1e6 / nocsv_rate,
            1e6 / med - 1e6 / nocsv_rate, 100.0 * (1.0 / med - 1.0 / nocsv_rate) * med);
-    /* output_row alone, on a fixed state */
+    /* output_row alone, on a fixed state: the CSV (shortest round-trip numbers), the HDF5 file,
+     * and the former printf row (%.9g / %.6g / %.6f per column, as output.c wrote it before
+     * issue 16) as the baseline, measured in turn in every round so that load hits all alike.
+     * A write is timed to the file closed (the HDF5 chunks compressed and written). */
     ElbowModel *m = load(ELBOW_SCENE, ov, 4);
     SimState *s = make_sim(m);
-    for (int k = 0; k < 100; k++) sim_step(s);
-    double per[MAX_RUNS];
+    enum { W_PRINTF, W_CSV, W_HDF5, W_COUNT };
+    static const char *const wname[W_COUNT] = {"former printf CSV row", "CSV row (shortest round-trip)", "HDF5 row"};
+    double per[W_COUNT][MAX_RUNS];
+    long wbytes[W_COUNT] = {0};
     n = 0;
     long nrows = g_quick ? 5000 : 20000;
-    for (int run = -1; run < g_runs; run++) {
-        RunOutput out;
-        ElbowError err = {0, ""};
-        snprintf(m->output.name, sizeof m->output.name, "rows");
-        if (output_open(&out, m, 1, &err)) die("output_open", &err);
-        double t0 = now();
-        for (long k = 0; k < nrows; k++) output_row(&out, s);
-        fflush(out.csv);
-        double t = now() - t0;
-        output_abort(&out);
-        if (run >= 0) per[n++] = t / (double)nrows;
+    int ncols = output_columns(m, NULL, 0);
+    OutputColumn *cols = calloc((size_t)ncols, sizeof *cols);
+    output_columns(m, cols, ncols);
+    const char **fmt = calloc((size_t)ncols, sizeof *fmt);
+    for (int c = 0; c < ncols; c++) {
+        const char *nm = cols[c].name;
+        size_t l = strlen(nm);
+        int six = cols[c].group == OUTPUT_GROUP_RESIDUALS || !strcmp(nm, "humeroradial_share");
+        static const char *const sfx[] = {"_activation", "_voltage_mV", "_moment_arm_flexion_m", "_moment_arm_pronation_m"};
+        for (int k = 0; k < 4; k++)
+            if (l > strlen(sfx[k]) && !strcmp(nm + l - strlen(sfx[k]), sfx[k])) six = 1;
+        fmt[c] = c == 0 ? "%.6f" : six ? "%.6g" : "%.9g";
     }
-    row("output_row alone (9 muscles, 77 numbers)", 1e6 * median(per, n), "us/row", NULL, 0);
+    /* the rows of a real trajectory (compression depends on the data): nrows steps of the scene */
+    double *traj = malloc((size_t)nrows * (size_t)ncols * sizeof *traj);
+    if (!traj) die("out of memory", NULL);
+    for (long k = 0; k < nrows; k++) {
+        sim_step(s);
+        output_row_values(s, traj + k * ncols);
+    }
+    for (int run = -1; run < g_runs; run++) {
+        for (int w = 0; w < W_COUNT; w++) {
+            RunOutput out;
+            ElbowError err = {0, ""};
+            snprintf(m->output.name, sizeof m->output.name, "rows%d", w);
+            m->output.formats = 1u << (w == W_HDF5 ? OUTPUT_FORMAT_HDF5 : OUTPUT_FORMAT_CSV);
+            if (output_open(&out, m, 1, &err)) die("output_open", &err);
+            double t0 = now();
+            /* output_row's writing part, on the stored rows */
+            for (long k = 0; k < nrows; k++) {
+                const double *v = traj + k * ncols;
+                if (w == W_PRINTF) {
+                    for (int c = 0; c < ncols; c++) {
+                        if (c) fputc(',', out.csv);
+                        fprintf(out.csv, fmt[c], v[c]);
+                    }
+                    fputc('\n', out.csv);
+                } else if (w == W_CSV) {
+                    fwrite(out.line, 1, output_format_row(v, ncols, out.line), out.csv);
+                } else {
+                    output_h5_row(out.h5, v);
+                }
+            }
+            if (output_close_csv(&out, &err)) die("output_close_csv", &err);
+            double t = now() - t0;
+            if (run >= 0) per[w][n] = t / (double)nrows;
+            char path[2048];
+            struct stat fst;
+            snprintf(path, sizeof path, "%s/timeseries.%s", out.folder.tmp_dir, w == W_HDF5 ? "h5" : "csv");
+            wbytes[w] = stat(path, &fst) == 0 ? (long)fst.st_size : -1;
+            output_abort(&out);
+        }
+        if (run >= 0) n++;
+    }
+    m->output.formats = 1u << OUTPUT_FORMAT_CSV;
+    char label[128];
+    for (int w = 0; w < W_COUNT; w++) {
+        snprintf(label, sizeof label, "writing a row: %s (9 muscles, %d numbers)", wname[w], ncols);
+        row(label, 1e6 * median(per[w], n), "us/row", w == W_CSV ? "<= 1.5 us" : NULL,
+            w == W_CSV && 1e6 * median(per[w], n) <= 1.5);
+        detail("%s: %ld rows, %ld bytes (%.1f bytes/row); runs %.3f..%.3f us/row", wname[w], nrows, wbytes[w],
+               (double)wbytes[w] / (double)nrows, 1e6 * vmin(per[w], n), 1e6 * vmax(per[w], n));
+    }
+    double sp_csv = median(per[W_PRINTF], n) / median(per[W_CSV], n);
+    double sp_h5 = median(per[W_PRINTF], n) / median(per[W_HDF5], n);
+    row("CSV row speed-up over the former printf row", sp_csv, "x", NULL, 0);
+    row("HDF5 row speed-up over the former printf CSV row", sp_h5, "x", ">= 10x", sp_h5 >= 10);
+    row("HDF5 row speed-up over the new CSV row", median(per[W_CSV], n) / median(per[W_HDF5], n), "x", NULL, 0);
+    free(cols);
+    free(fmt);
+    free(traj);
     sim_destroy(s);
     unload(m);
     rm_rf(SCRATCH "/out");
