@@ -110,8 +110,10 @@ set(ELBOW_VIZ_SOURCES)
 set(ELBOW_VIZ_LIBS)
 if(ELBOW_WITH_RENDER)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-  list(APPEND ELBOW_VIZ_SOURCES src/render.c) # OSMesa offscreen renderer (the only GL user)
-  list(APPEND ELBOW_VIZ_LIBS PkgConfig::OSMESA PkgConfig::PNG)
+  # the renderer is a module loaded on first use (src/render_loader.c): OSMesa brings LLVM,
+  # whose loading a process that draws no frame should not pay
+  list(APPEND ELBOW_VIZ_SOURCES src/render_loader.c src/render_video.c)
+  list(APPEND ELBOW_VIZ_LIBS ${CMAKE_DL_LIBS})
 else()
   list(APPEND ELBOW_VIZ_SOURCES src/render_off.c) # every render call fails with exit 8
 endif()
@@ -124,6 +126,12 @@ else()
 endif()
 elbow_layer(elbow_viz ${ELBOW_VIZ_SOURCES})
 target_link_libraries(elbow_viz_obj PUBLIC elbow_core_obj ${ELBOW_VIZ_LIBS})
+if(ELBOW_WITH_RENDER)
+  include(GNUInstallDirs)
+  target_compile_definitions(elbow_viz_obj PRIVATE ELBOW_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+    ELBOW_RENDER_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/elbowsim"
+    ELBOW_RENDER_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+endif()
 
 elbow_layer(elbow_app
   src/run.c         # the run driver shared by the CLI, tests and benchmarks
@@ -155,6 +163,19 @@ add_library(elbowsim_static STATIC)
 set_target_properties(elbowsim_static PROPERTIES OUTPUT_NAME elbowsim)
 target_link_libraries(elbowsim_static PUBLIC ${ELBOW_LAYERS})
 
+# the renderer module (src/render_loader.c loads it): render.c with its own copy of the core
+# and io code it reads (static, hidden), OSMesa and libpng
+if(ELBOW_WITH_RENDER)
+  add_library(elbowsim_render MODULE src/render.c src/render_module.c)
+  set_target_properties(elbowsim_render PROPERTIES OUTPUT_NAME elbowsim-render PREFIX ""
+    C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(elbowsim_render PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
+  target_compile_definitions(elbowsim_render PRIVATE ${ELBOW_LIB_DEFINES})
+  target_link_libraries(elbowsim_render PRIVATE elbow_flags elbow_io elbow_core PkgConfig::OSMESA PkgConfig::PNG)
+  target_link_options(elbowsim_render PRIVATE -Wl,--no-undefined)
+endif()
+
 add_executable(elbowsim src/main.c)
 set_target_properties(elbowsim PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(elbowsim PRIVATE elbowsim_static)
@@ -165,13 +186,13 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(ELBOW_WITH_RENDER)
+  install(TARGETS elbowsim_render LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/elbowsim)
+endif()
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
 set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
 if(ELBOW_WITH_HDF5)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " hdf5")
-endif()
-if(ELBOW_WITH_RENDER)
-  string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()
 if(ELBOW_WITH_PLOT)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " plplot")

@@ -65,6 +65,20 @@ stat_out=$("$tmp/hold_pose_static" examples/hold_pose.yaml)
 case "$(ldd "$tmp/hold_pose_static")" in *libelbowsim*) bad "hold_pose_static uses a shared libelbowsim" ;; esac
 [ "$stat_out" = "$out" ] && echo "ok   linked statically (pkg-config --static), the same output" \
   || bad "static build differs: $stat_out"
+# the renderer is a module loaded on first use: `check` does not load it (nor OSMesa), and
+# frames from the installed CLI load the INSTALLED module (not the build tree's)
+if [ -e "$libdir/elbowsim/elbowsim-render.so" ]; then
+  chk=$(LD_DEBUG=files "$tmp/prefix/bin/elbowsim" check scenes/elbow.yaml 2>&1 >/dev/null || true)
+  case "$chk" in *OSMesa*|*elbowsim-render*) bad "check loads the renderer" ;;
+    *) echo "ok   elbowsim check loads neither OSMesa nor the renderer module" ;; esac
+  frm=$(LD_DEBUG=files "$tmp/prefix/bin/elbowsim" run scenes/elbow.yaml --quiet --no-plots --frames \
+        --set experiment.duration=0.1 --set output.root="$tmp/out" 2>&1 >/dev/null || true)
+  if echo "$frm" | grep -q "file=$libdir/elbowsim/elbowsim-render.so" && ls "$tmp/out/elbow/frames/"*.png >/dev/null 2>&1; then
+    echo "ok   frames from the install tree load $libdir/elbowsim/elbowsim-render.so"
+  else
+    bad "installed frames: $(echo "$frm" | grep -i "render\|error" | head -3)"
+  fi
+fi
 open=$(LD_LIBRARY_PATH="$libdir" "$tmp/hold_pose_open_loop" examples/hold_pose.yaml || true)
 echo "$open" | settles && bad "without feedback it also 'settles': the check cannot fail" \
   || echo "ok   without feedback the same bounds fail ($(echo "$open" | grep '^worst_deviation_deg'))"
