@@ -106,14 +106,14 @@ endif()
 
 # OSMesa only: never find_package(OpenGL); linking libGL/libOpenGL before OSMesa turns every
 # GL call into a silent no-op (render_create detects it: GL_RENDERER is NULL).
-set(ELBOW_VIZ_SOURCES)
-set(ELBOW_VIZ_LIBS)
+set(ELBOW_VIZ_SOURCES src/frame_writer.c) # PNG frames on worker threads (libpng)
+set(ELBOW_VIZ_LIBS PkgConfig::PNG)
 if(ELBOW_WITH_RENDER)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   # the renderer is a module loaded on first use (src/render_loader.c): OSMesa brings LLVM,
   # whose loading a process that draws no frame should not pay
   list(APPEND ELBOW_VIZ_SOURCES src/render_loader.c src/render_video.c)
-  list(APPEND ELBOW_VIZ_LIBS ${CMAKE_DL_LIBS})
+  list(APPEND ELBOW_VIZ_LIBS ${CMAKE_DL_LIBS} PkgConfig::PNG)
 else()
   list(APPEND ELBOW_VIZ_SOURCES src/render_off.c) # every render call fails with exit 8
 endif()
@@ -166,7 +166,7 @@ target_link_libraries(elbowsim_static PUBLIC ${ELBOW_LAYERS})
 # the renderer module (src/render_loader.c loads it): render.c with its own copy of the core
 # and io code it reads (static, hidden), OSMesa and libpng
 if(ELBOW_WITH_RENDER)
-  add_library(elbowsim_render MODULE src/render.c src/render_module.c)
+  add_library(elbowsim_render MODULE src/render.c src/render_module.c src/frame_writer.c)
   set_target_properties(elbowsim_render PROPERTIES OUTPUT_NAME elbowsim-render PREFIX ""
     C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF C_VISIBILITY_PRESET hidden
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -54,6 +54,7 @@
 #include "output.h"
 #include "output_hdf5.h"
 #include "path.h"
+#include "frame_writer.h"
 #include "render.h"
 #include "run.h"
 #include "scene.h"
@@ -516,6 +517,7 @@ static void bench_render(void) {
         for (long k = 0; k <= nsteps; k++) {
             while (s->time + 0.5 * dt >= (double)frame / rd.fps) {
                 snprintf(path, sizeof path, SCRATCH "/frames/frame_%06ld.png", frame + 1);
+                unlink(path); /* frames are new files only (O_EXCL): the previous run's go first */
                 if (render_draw(r, m, s, &err) || render_write_png(r, path, &err)) die("render", &err);
                 frame++;
             }
@@ -536,8 +538,10 @@ static void bench_render(void) {
     SimState *s = make_sim(m);
     for (int k = 0; k < 200; k++) sim_step(s);
     int nf = g_quick ? 20 : 60;
-    double fps_draw[MAX_RUNS], fps_png[MAX_RUNS], png_ms[MAX_RUNS];
+    double fps_draw[MAX_RUNS], fps_png[MAX_RUNS], png_ms[MAX_RUNS], fps_thr[MAX_RUNS];
     n = 0;
+    FrameWriter *fw = frame_writer_create(render_width(r), render_height(r), RUN_FRAME_THREADS, 2 * RUN_FRAME_THREADS, &err);
+    if (!fw) die("frame_writer_create", &err);
     for (int run = -1; run < g_runs; run++) {
         double ta = now();
         for (int f = 0; f < nf; f++)
@@ -546,10 +550,22 @@ static void bench_render(void) {
         ta = now();
         for (int f = 0; f < nf; f++) {
             snprintf(path, sizeof path, SCRATCH "/frames/only_%06d.png", f);
+            unlink(path);
             if (render_draw(r, m, s, &err) || render_write_png(r, path, &err)) die("render", &err);
         }
         double tboth = now() - ta;
+        /* as run.c writes them: drawn here, encoded and written by the writer's threads, to
+         * the last file written */
+        ta = now();
+        for (int f = 0; f < nf; f++) {
+            snprintf(path, sizeof path, SCRATCH "/frames/thr_%d_%06d.png", run + 1, f);
+            unlink(path);
+            if (render_draw(r, m, s, &err) || frame_writer_submit(fw, render_pixels(r), path)) die("render (threads)", &err);
+        }
+        if (frame_writer_finish(fw, &err)) die("frame_writer_finish", &err);
+        double tthr = now() - ta;
         if (run >= 0) {
+            fps_thr[n] = nf / tthr;
             fps_draw[n] = nf / tdraw;
             fps_png[n] = nf / tboth;
             png_ms[n] = 1e3 * (tboth - tdraw) / nf;
@@ -558,6 +574,11 @@ static void bench_render(void) {
     }
     row("render_draw alone, 640x480", median(fps_draw, n), "frames/s", NULL, 0);
     row("render_draw + render_write_png, 640x480", median(fps_png, n), "frames/s", NULL, 0);
+    row("render_draw + PNG on the writer's threads (run.c), 640x480", median(fps_thr, n), "frames/s",
+        ">= 300 frames/s", median(fps_thr, n) >= 300);
+    detail("PNG writer: %d threads, %d slots, zlib level %d, no row filter", RUN_FRAME_THREADS,
+           2 * RUN_FRAME_THREADS, FRAME_PNG_ZLIB_LEVEL);
+    frame_writer_destroy(fw);
     const char *lp = getenv("LP_NUM_THREADS");
     detail("render-only: %d frames per run; PNG encode+write %.2f ms/frame; llvmpipe threads: %s", nf,
            median(png_ms, n), lp ? lp : "default (one per core)");

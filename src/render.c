@@ -22,6 +22,7 @@
  * The OSMesa buffer is bottom-up by default; OSMESA_Y_UP = 0 makes it top row first, the
  * order of render_pixels() and of PNG rows. */
 #include "render.h"
+#include "frame_writer.h"
 #include "scene_schema.h"
 #include "interrupt.h"
 #include "output.h"
@@ -916,80 +917,10 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
 
 /* ----------------------------------------------------------------------- PNG --- */
 
-typedef struct {
-    jmp_buf jmp;
-    char msg[256];
-    int err_no; /* errno when libpng gave up (its write callback failed) */
-} PngErr;
-
-/* libpng error callback: keep the message, jump back to render_write_png */
-static void png_on_error(png_structp png, png_const_charp msg) {
-    PngErr *pe = png_get_error_ptr(png);
-    pe->err_no = errno;
-    snprintf(pe->msg, sizeof pe->msg, "%s", msg);
-    longjmp(pe->jmp, 1);
-}
-
-/* libpng warnings are not worth a message */
-static void png_on_warning(png_structp png, png_const_charp msg) {
-    (void)png;
-    (void)msg;
-}
-
+/* the encoding (libpng, zlib level and filters) is frame_writer.c's: the same bytes from
+ * here and from its worker threads */
 int render_write_png(const Renderer *rd, const char *path, ElbowError *err) {
-    /* a new file only: never over an existing name, never through a symlink */
-    FILE *f = output_fopen_new(path);
-    if (!f)
-        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "render: cannot create frame '%s': %s", path, strerror(errno));
-    int w = rd->width, h = rd->height;
-    unsigned char *row = malloc((size_t)w * 3);
-    PngErr pe;
-    pe.msg[0] = '\0';
-    pe.err_no = 0;
-    png_structp png = row ? png_create_write_struct(PNG_LIBPNG_VER_STRING, &pe, png_on_error, png_on_warning) : NULL;
-    png_infop info = png ? png_create_info_struct(png) : NULL;
-    if (!info) {
-        if (png) png_destroy_write_struct(&png, NULL);
-        free(row);
-        fclose(f);
-        unlink(path);
-        return elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory writing '%s'", path);
-    }
-    if (setjmp(pe.jmp)) {
-        png_destroy_write_struct(&png, &info);
-        free(row);
-        fclose(f);
-        unlink(path);
-        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "render: writing frame '%s' failed: %s%s%s", path, pe.msg,
-                          pe.err_no ? ": " : "", pe.err_no ? strerror(pe.err_no) : "");
-    }
-    png_init_io(png, f);
-    /* fast zlib level: frames are flat-shaded-ish and compress well anyway */
-    png_set_compression_level(png, 3);
-    /* no row filters: halves the encoding time of these flat-shaded frames for ~10% larger
-     * files (bench/results.md), still deterministic */
-    png_set_filter(png, 0, PNG_FILTER_NONE);
-    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int y = 0; y < h; y++) {
-        const unsigned char *src = rd->pixels + (size_t)y * (size_t)w * 4;
-        for (int x = 0; x < w; x++) {
-            row[3 * x] = src[4 * x];
-            row[3 * x + 1] = src[4 * x + 1];
-            row[3 * x + 2] = src[4 * x + 2];
-        }
-        png_write_row(png, row);
-    }
-    png_write_end(png, NULL);
-    png_destroy_write_struct(&png, &info);
-    free(row);
-    ElbowError werr = {0, ""};
-    if (output_fclose_checked(f, path, &werr)) {
-        unlink(path);
-        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "render: writing frame %s", werr.msg);
-    }
-    return 0;
+    return frame_png_write(rd->pixels, rd->width, rd->height, path, err);
 }
 
 /* the video (render_assemble_video, ffmpeg) is in render_video.c: it needs no GL, and the

@@ -17,6 +17,7 @@
 #include "output.h"
 #include "path.h"
 #include "plot.h"
+#include "frame_writer.h"
 #include "render.h"
 #include "scene.h"
 #include "vec3.h"
@@ -303,12 +304,15 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     if (opt->write_output && output_open(&out, m, opt->force, err)) return run_model_end(m, s, err->code);
     /* frames: the renderer reads the model and the state, one PNG every 1/fps s */
     Renderer *rd = NULL;
+    FrameWriter *fw = NULL; /* PNG encoding on RUN_FRAME_THREADS threads, overlapping the drawing */
     char frames_dir[ELBOW_PATH_MAX + 200] = "";
     if (want_frames) {
         snprintf(frames_dir, sizeof frames_dir, "%s/frames", out.folder.tmp_dir);
         rd = render_create(m, &m->render, err);
-        if (!rd || mkdir(frames_dir, 0777)) {
-            if (rd) elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the frames folder: %s", frames_dir, strerror(errno));
+        if (rd) fw = frame_writer_create(render_width(rd), render_height(rd), RUN_FRAME_THREADS, 2 * RUN_FRAME_THREADS, err);
+        if (!rd || !fw || mkdir(frames_dir, 0777)) {
+            if (rd && fw) elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the frames folder: %s", frames_dir, strerror(errno));
+            frame_writer_destroy(fw);
             render_destroy(rd);
             output_abort(&out);
             return run_model_end(m, s, err->code);
@@ -331,7 +335,12 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         while (frame < nframes && s->time + 0.5 * x->timestep >= (double)frame / m->render.fps) {
             char path[ELBOW_PATH_MAX + 240];
             snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
-            if (render_draw(rd, m, s, err) || render_write_png(rd, path, err)) break;
+            /* drawn here, encoded and written by the writer's threads */
+            if (render_draw(rd, m, s, err)) break;
+            if (frame_writer_submit(fw, render_pixels(rd), path)) {
+                frame_writer_finish(fw, err);
+                break;
+            }
             frame++;
             if (run_interrupted()) break;
         }
@@ -376,6 +385,12 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     }
     if (show_progress) fprintf(stderr, "\r%70s\r", "");
     res->wall_seconds = run_now_seconds() - t0;
+    /* the frames still being encoded */
+    if (fw && frame_writer_finish(fw, err) && status != RUN_FAILED) {
+        status = RUN_FAILED;
+        snprintf(message, sizeof message, "rendering failed: %.500s", err->msg);
+    }
+    frame_writer_destroy(fw);
     res->frames = frame;
     render_destroy(rd);
     if (opt->write_output && output_close_csv(&out, err) && status != RUN_FAILED) {

@@ -7,6 +7,9 @@
 #include "model.h"
 #include "sim.h"
 
+/* threads that encode and write PNG frames while the run goes on (frame_writer.h) */
+#define RUN_FRAME_THREADS 2
+
 typedef struct {
     const char *scene_path;
     const char *const *overrides; /* "--set" assignments, applied in order */

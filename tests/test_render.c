@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "frame_writer.h"
 #include "render.h"
 #include "run.h"
 #include "sim.h"
@@ -562,6 +563,65 @@ static int test_png(void) {
     return 0;
 }
 
+/* the threaded writer (frame_writer.h, as run.c uses it): 12 frames of different poses,
+ * submitted while the next is drawn, give files byte-identical to render_write_png's
+ * single-thread ones, whose decoded pixels equal the frame; a failed write (a frame path in
+ * a missing folder) is reported by submit/finish with its path */
+static int test_threaded_png(void) {
+    ENSURE(setup() == 0);
+    ElbowError err = {0};
+    RenderDef def = test_def();
+    def.draw_overlay = 1;
+    Renderer *rd = render_create(&g_model, &def, &err);
+    ENSURE(rd != NULL);
+    int w = render_width(rd), h = render_height(rd);
+    FrameWriter *fw = frame_writer_create(w, h, 2, 4, &err);
+    ENSURE(fw != NULL);
+    enum { N = 12 };
+    for (int k = 0; k < N; k++) {
+        SimState *s = make_state(10 + 10 * k, 5 * k);
+        ENSURE(s && render_draw(rd, &g_model, s, &err) == 0);
+        char pt[128], ps[128];
+        snprintf(pt, sizeof pt, "%s/t%02d.png", g_dir, k);
+        snprintf(ps, sizeof ps, "%s/s%02d.png", g_dir, k);
+        ENSURE(frame_writer_submit(fw, render_pixels(rd), pt) == 0);
+        ENSURE(render_write_png(rd, ps, &err) == 0);
+        /* the single-thread file decodes to this frame */
+        png_image img;
+        memset(&img, 0, sizeof img);
+        img.version = PNG_IMAGE_VERSION;
+        ENSURE(png_image_begin_read_from_file(&img, ps));
+        img.format = PNG_FORMAT_RGB;
+        unsigned char *rgb = malloc(PNG_IMAGE_SIZE(img));
+        ENSURE(rgb && png_image_finish_read(&img, NULL, rgb, 0, NULL));
+        size_t bad = 0;
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) bad += memcmp(rgb + ((size_t)y * (size_t)w + (size_t)x) * 3, pixel(rd, x, y), 3) != 0;
+        free(rgb);
+        ENSURE(bad == 0);
+        sim_destroy(s);
+    }
+    ENSURE(frame_writer_finish(fw, &err) == 0);
+    for (int k = 0; k < N; k++) {
+        char pt[128], ps[128];
+        snprintf(pt, sizeof pt, "%s/t%02d.png", g_dir, k);
+        snprintf(ps, sizeof ps, "%s/s%02d.png", g_dir, k);
+        long lt = 0, ls = 0;
+        unsigned char *bt = read_file_bytes(pt, &lt), *bs = read_file_bytes(ps, &ls);
+        ENSURE(bt && bs && lt > 100 && lt == ls && memcmp(bt, bs, (size_t)lt) == 0);
+        free(bt);
+        free(bs);
+    }
+    /* a frame that cannot be written: the first failure comes back with its path */
+    ENSURE(frame_writer_submit(fw, render_pixels(rd), "/proc/nonexistent/f.png") == 0);
+    ElbowError e2 = {0};
+    ENSURE(frame_writer_finish(fw, &e2) == ELBOW_EXIT_OUTPUT && strstr(e2.msg, "/proc/nonexistent/f.png"));
+    ENSURE(frame_writer_submit(fw, render_pixels(rd), "/tmp/never-written.png") == -1);
+    frame_writer_destroy(fw);
+    render_destroy(rd);
+    return 0;
+}
+
 /* every mesh vertex of the bodies at the given pose projects inside the frame */
 static int all_in_frame(const Renderer *rd, const SimState *s) {
     for (int i = 0; i < g_model.nbodies; i++) {
@@ -798,5 +858,5 @@ static int test_shipped_scene(void) {
 }
 
 TEST_MAIN(test_known_pose_pixels, test_flexion_moves_forearm_only, test_muscle_activation_colour,
-          test_load_arrow, test_overlay, test_deterministic_frames, test_png, test_project,
+          test_load_arrow, test_overlay, test_deterministic_frames, test_png, test_threaded_png, test_project,
           test_check_def, test_video, test_shipped_scene)
