@@ -39,7 +39,7 @@ def test_simulate_and_Simulation_are_the_same():
 
 def test_step_matches_the_cli_csv_bit_for_bit(cli, tmp_path):
     """sim.step(n) is the C library's stepping: every row of `elbowsim run` is reproduced,
-    printed with the CSV's formats."""
+    read back from the CSV bit for bit."""
     res = elbowsim.run("scenes/biceps_impulse.yaml", set={"experiment.duration": 1.0})
     cli("run", "scenes/biceps_impulse.yaml", "--set", "experiment.duration=1.0", "--set",
         f"output.root={tmp_path}", "--no-plots", "-q")
@@ -47,15 +47,12 @@ def test_step_matches_the_cli_csv_bit_for_bit(cli, tmp_path):
         rows = list(csv.reader(f))
     assert tuple(rows[0]) == res.columns
     assert len(rows) - 1 == len(res) == 101
-    fmt = {c: "%.9g" for c in res.columns}
-    fmt["time_s"] = "%.6f"
-    for c in res.columns:
-        if c.startswith("eq") or c == "humeroradial_share" or c.endswith((
-                "_activation", "_voltage_mV", "_moment_arm_flexion_m", "_moment_arm_pronation_m")):
-            fmt[c] = "%.6g"
+    # every CSV number is the shortest text that reads back as the same double
     for r, row in enumerate(rows[1:]):
-        got = [fmt[c] % res[c][r] for c in res.columns]
-        assert got == row, f"row {r}"
+        got = np.array([res[c][r] for c in res.columns], dtype=np.float64)
+        csv_values = np.array([float(x) for x in row], dtype=np.float64)
+        same = (got.view(np.uint64) == csv_values.view(np.uint64)) | (np.isnan(got) & np.isnan(csv_values))
+        assert same.all(), f"row {r}: {[c for c, ok in zip(res.columns, same) if not ok]}"
 
 
 def test_set_current_drives_that_muscles_neuron():
