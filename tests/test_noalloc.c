@@ -266,6 +266,45 @@ static int output_row_no_alloc(void) {
     return 0;
 }
 
-TEST_MAIN(counter_works, step_no_alloc, stages_no_alloc, output_row_no_alloc)
+#ifdef ELBOW_HAVE_HDF5
+/* CSV and HDF5 together (output.format [csv, hdf5]): the HDF5 rows are buffered per column
+ * group, so 1000 rows (less than one 1024-row chunk) allocate nothing; libhdf5 allocates in
+ * the chunk write, once per 1024 rows (output_hdf5.h) */
+static int output_row_hdf5_no_alloc(void) {
+    ElbowModel *m = load_elbow();
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(m, &err);
+    ENSURE(s);
+    char root[128];
+    snprintf(root, sizeof root, "/tmp/elbow_test_noalloc_h5_%ld", (long)getpid());
+    snprintf(m->output.root, sizeof m->output.root, "%s", root);
+    snprintf(m->output.name, sizeof m->output.name, "rows");
+    m->output.formats = (1u << OUTPUT_FORMAT_CSV) | (1u << OUTPUT_FORMAT_HDF5);
+    RunOutput out;
+    ENSURE(output_open(&out, m, 1, &err) == 0);
+    ENSURE(out.h5 != NULL && out.csv != NULL);
+    output_row(&out, s);
+    for (int k = 0; k < 10; k++) ENSURE(sim_step(s) == 0);
+    count_start();
+    for (int k = 0; k < 1000; k++) {
+        output_row(&out, s);
+        if (k % 100 == 0) ENSURE(output_sync(&out, &err) == 0);
+    }
+    long n = count_stop();
+    count_report("1000 output_row (csv + hdf5) + 10 output_sync");
+    ENSURE(output_close_csv(&out, &err) == 0);
+    output_abort(&out);
+    output_remove_tree(root);
+    unload(m, s);
+    ENSURE(n == 0);
+    return 0;
+}
+#define HDF5_NOALLOC , output_row_hdf5_no_alloc
+#else
+#define HDF5_NOALLOC
+#endif
+
+TEST_MAIN(counter_works, step_no_alloc, stages_no_alloc, output_row_no_alloc HDF5_NOALLOC)
 
 #endif /* __SANITIZE_ADDRESS__ */
