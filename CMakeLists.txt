@@ -18,6 +18,10 @@ pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
 pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # landmark fits (src/landmark_fit.c)
 pkg_check_modules(QHULL   REQUIRED IMPORTED_TARGET qhull_r) # convex hulls, reentrant Qhull (src/hull.c)
+option(ELBOW_WITH_HDF5 "timeseries.h5 output (output.format: [hdf5], src/output_hdf5.c)" ON)
+if(ELBOW_WITH_HDF5)
+  pkg_check_modules(HDF5  REQUIRED IMPORTED_TARGET hdf5) # Debian libhdf5-dev (serial)
+endif()
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -98,17 +102,26 @@ elbow_layer(elbow_io
   src/output.c      # run folder, CSV, metadata
   src/landmarks.c   # 3D Slicer markups files (.mrk.json, .fcsv) -> landmarks
   src/hull.c        # convex hull of a mesh (Qhull), for mass_from: convex_hull
+
+  src/numfmt.c      # shortest round-trip text of a double (the CSV's numbers)
+  $<IF:$<BOOL:${ELBOW_WITH_HDF5}>,src/output_hdf5.c,src/output_hdf5_off.c> # timeseries.h5
 )
 target_link_libraries(elbow_io_obj PUBLIC elbow_core_obj PkgConfig::FYAML PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::QHULL)
+if(ELBOW_WITH_HDF5)
+  target_link_libraries(elbow_io_obj PUBLIC PkgConfig::HDF5)
+  target_compile_definitions(elbow_io_obj PUBLIC ELBOW_HAVE_HDF5)
+endif()
 
 # OSMesa only: never find_package(OpenGL); linking libGL/libOpenGL before OSMesa turns every
 # GL call into a silent no-op (render_create detects it: GL_RENDERER is NULL).
-set(ELBOW_VIZ_SOURCES)
-set(ELBOW_VIZ_LIBS)
+set(ELBOW_VIZ_SOURCES src/frame_writer.c) # PNG frames on worker threads (libpng)
+set(ELBOW_VIZ_LIBS PkgConfig::PNG)
 if(ELBOW_WITH_RENDER)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-  list(APPEND ELBOW_VIZ_SOURCES src/render.c) # OSMesa offscreen renderer (the only GL user)
-  list(APPEND ELBOW_VIZ_LIBS PkgConfig::OSMESA PkgConfig::PNG)
+  # the renderer is a module loaded on first use (src/render_loader.c): OSMesa brings LLVM,
+  # whose loading a process that draws no frame should not pay
+  list(APPEND ELBOW_VIZ_SOURCES src/render_loader.c src/render_video.c)
+  list(APPEND ELBOW_VIZ_LIBS ${CMAKE_DL_LIBS} PkgConfig::PNG)
 else()
   list(APPEND ELBOW_VIZ_SOURCES src/render_off.c) # every render call fails with exit 8
 endif()
@@ -121,6 +134,12 @@ else()
 endif()
 elbow_layer(elbow_viz ${ELBOW_VIZ_SOURCES})
 target_link_libraries(elbow_viz_obj PUBLIC elbow_core_obj ${ELBOW_VIZ_LIBS})
+if(ELBOW_WITH_RENDER)
+  include(GNUInstallDirs)
+  target_compile_definitions(elbow_viz_obj PRIVATE ELBOW_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+    ELBOW_RENDER_MODULE_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/elbowsim"
+    ELBOW_RENDER_MODULE_BUILD_DIR="${CMAKE_BINARY_DIR}")
+endif()
 
 elbow_layer(elbow_app
   src/run.c         # the run driver shared by the CLI, tests and benchmarks
@@ -154,6 +173,19 @@ add_library(elbowsim_static STATIC)
 set_target_properties(elbowsim_static PROPERTIES OUTPUT_NAME elbowsim)
 target_link_libraries(elbowsim_static PUBLIC ${ELBOW_LAYERS})
 
+# the renderer module (src/render_loader.c loads it): render.c with its own copy of the core
+# and io code it reads (static, hidden), OSMesa and libpng
+if(ELBOW_WITH_RENDER)
+  add_library(elbowsim_render MODULE src/render.c src/render_module.c src/frame_writer.c)
+  set_target_properties(elbowsim_render PROPERTIES OUTPUT_NAME elbowsim-render PREFIX ""
+    C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(elbowsim_render PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
+  target_compile_definitions(elbowsim_render PRIVATE ${ELBOW_LIB_DEFINES})
+  target_link_libraries(elbowsim_render PRIVATE elbow_flags elbow_io elbow_core PkgConfig::OSMESA PkgConfig::PNG)
+  target_link_options(elbowsim_render PRIVATE -Wl,--no-undefined)
+endif()
+
 add_executable(elbowsim src/main.c)
 set_target_properties(elbowsim PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(elbowsim PRIVATE elbowsim_static)
@@ -164,10 +196,13 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(ELBOW_WITH_RENDER)
+  install(TARGETS elbowsim_render LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/elbowsim)
+endif()
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
 set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt gsl qhull_r")
-if(ELBOW_WITH_RENDER)
-  string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
+if(ELBOW_WITH_HDF5)
+  string(APPEND ELBOW_PC_REQUIRES_PRIVATE " hdf5")
 endif()
 if(ELBOW_WITH_PLOT)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " plplot")
@@ -195,6 +230,7 @@ if(ELBOW_BUILD_TESTS)
     add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endfunction()
   elbow_add_test(test_muscle)
+  elbow_add_test(test_numfmt)
   elbow_add_test(test_muscle_law)
   elbow_add_test(test_degroote)
   elbow_add_test(test_mesh)
@@ -213,6 +249,9 @@ if(ELBOW_BUILD_TESTS)
   elbow_add_test(test_staticopt)
   elbow_add_test(test_physio_arm)
   elbow_add_test(test_register)
+  if(ELBOW_WITH_HDF5)
+    add_test(NAME test_hdf5 COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_hdf5.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
+  endif()
   add_test(NAME test_include_graph COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_include_graph.sh)
   add_test(NAME test_schema_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_schema_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md)
   add_test(NAME test_paper_doc COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_paper_doc.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR}/README.md

@@ -18,6 +18,7 @@
 #include "output.h"
 #include "path.h"
 #include "plot.h"
+#include "frame_writer.h"
 #include "render.h"
 #include "scene.h"
 #include "vec3.h"
@@ -405,12 +406,15 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     if (opt->write_output && output_open(&out, m, opt->force, err)) return run_model_end(m, s, err->code);
     /* frames: the renderer reads the model and the state, one PNG every 1/fps s */
     Renderer *rd = NULL;
+    FrameWriter *fw = NULL; /* PNG encoding on RUN_FRAME_THREADS threads, overlapping the drawing */
     char frames_dir[ELBOW_PATH_MAX + 200] = "";
     if (want_frames) {
         snprintf(frames_dir, sizeof frames_dir, "%s/frames", out.folder.tmp_dir);
         rd = render_create(m, &m->render, err);
-        if (!rd || mkdir(frames_dir, 0777)) {
-            if (rd) elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the frames folder: %s", frames_dir, strerror(errno));
+        if (rd) fw = frame_writer_create(render_width(rd), render_height(rd), RUN_FRAME_THREADS, 2 * RUN_FRAME_THREADS, err);
+        if (!rd || !fw || mkdir(frames_dir, 0777)) {
+            if (rd && fw) elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create the frames folder: %s", frames_dir, strerror(errno));
+            frame_writer_destroy(fw);
             render_destroy(rd);
             output_abort(&out);
             return run_model_end(m, s, err->code);
@@ -434,7 +438,12 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             char path[ELBOW_PATH_MAX + 240];
             snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
             sim_measure_derived(s);
-            if (render_draw(rd, m, s, err) || render_write_png(rd, path, err)) break;
+            /* drawn here, encoded and written by the writer's threads */
+            if (render_draw(rd, m, s, err)) break;
+            if (frame_writer_submit(fw, render_pixels(rd), path)) {
+                frame_writer_finish(fw, err);
+                break;
+            }
             frame++;
             if (run_interrupted()) break;
         }
@@ -484,6 +493,12 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     if (show_progress) fprintf(stderr, "\r%70s\r", "");
     sim_measure_derived(s); /* the final state for the summary and metadata */
     res->wall_seconds = run_now_seconds() - t0;
+    /* the frames still being encoded */
+    if (fw && frame_writer_finish(fw, err) && status != RUN_FAILED) {
+        status = RUN_FAILED;
+        snprintf(message, sizeof message, "rendering failed: %.500s", err->msg);
+    }
+    frame_writer_destroy(fw);
     res->frames = frame;
     render_destroy(rd);
     if (opt->write_output && output_close_csv(&out, err) && status != RUN_FAILED) {
@@ -495,7 +510,10 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     if (opt->write_output && opt->plots && !plot_available() && !opt->quiet)
         fprintf(stderr, "elbowsim: warning: this elbowsim was built without plotting (-DELBOW_WITH_PLOT=OFF): "
                         "the run has no figures\n");
-    if (opt->write_output && opt->plots && plot_available() && !write_failed && err->code != ELBOW_EXIT_OUTPUT) {
+    int has_csv = (m->output.formats & (1u << OUTPUT_FORMAT_CSV)) != 0; /* the figures read it */
+    if (opt->write_output && opt->plots && plot_available() && !has_csv && !opt->quiet)
+        fprintf(stderr, "elbowsim: note: no figures: they are drawn from timeseries.csv, and output.format has no csv\n");
+    if (opt->write_output && opt->plots && plot_available() && has_csv && !write_failed && err->code != ELBOW_EXIT_OUTPUT) {
         ElbowError perr = {0, ""};
         int prc = plot_run(out.folder.tmp_dir, &perr);
         if (prc == ELBOW_EXIT_INTERRUPTED) {
@@ -554,8 +572,10 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
                RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
         if (res->out_dir[0])
-            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
-                   opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "");
+            printf("  outputs: %s/ (%s%sscene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
+                   has_csv ? "timeseries.csv, " : "",
+                   m->output.formats & (1u << OUTPUT_FORMAT_HDF5) ? "timeseries.h5, " : "",
+                   opt->plots && has_csv ? ", *.png plots" : "", frame ? ", frames/" : "");
         if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     return run_model_end(m, s, err->code);
