@@ -320,6 +320,29 @@ static void set_stop_pair(dJointID j, int hinge, int axis, double lo, double hi)
     }
 }
 
+/* What acts at t = 0, before the first step, so that the first recorded row holds it: every
+ * load's force at t = 0 and every muscle's tension, activation and fibre length as its law
+ * gives them for the initial state. The law is evaluated on a copy of its state with dt = 0
+ * (every law's step leaves its state where it is for dt = 0: no activation change, no
+ * internal-tension change), so the trajectory is not changed by it. */
+static void initial_forces(SimState *s) {
+    const ElbowModel *m = s->model;
+    for (int i = 0; i < m->nloads; i++) sim_load_at(&m->loads[i], s->time, s->load_force[i]);
+    for (int i = 0; i < m->nmuscles; i++) {
+        const MuscleDef *md = &m->muscles[i];
+        MuscleState *ms = &s->muscle[i];
+        const MuscleLawClass *law = muscle_law_class(md->law);
+        MuscleLawState copy = ms->law;
+        MuscleLawOutput out;
+        out.flags = 0;
+        double drive = law->drive == MUSCLE_DRIVE_VOLTAGE ? ms->voltage : ms->excitation;
+        ms->tension = law->step(model_law_params(md, md->law), &copy, ms->length, ms->speed, drive, 0.0, &out);
+        ms->active_force = out.active_force;
+        ms->activation = out.activation;
+        ms->fiber_length = out.fiber_length;
+    }
+}
+
 SimState *sim_create(const ElbowModel *m, ElbowError *err) {
     const ElbowDef *d = &m->elbow;
     SimState *s = calloc(1, sizeof *s);
@@ -481,6 +504,7 @@ SimState *sim_create(const ElbowModel *m, ElbowError *err) {
                                                          ms->excitation, &ms->law);
         ms->fiber_length = 0;
     }
+    initial_forces(s);
     reactions_compute(s, &s->reactions); /* no step yet: zero forces */
     return s;
 }
@@ -764,8 +788,9 @@ void sim_stage_geometry(SimState *s) {
     double prev_end = 0.0;
     for (int i = 0; i < m->nmuscles; i++) {
         path_update(s, i);
-        /* last step's tension, this step's start speed */
-        prev_end += -s->muscle[i].tension * s->muscle[i].speed;
+        /* last step's tension, this step's start speed (none before the first step: the
+         * tension held at t = 0 is what acts then, not a step's end) */
+        if (s->step > 0) prev_end += -s->muscle[i].tension * s->muscle[i].speed;
     }
     s->power_muscles_prev_end = prev_end;
 }

@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "muscle_law.h"
+#include "output.h"
 #include "run.h"
 #include "sim.h"
 #include "test.h"
@@ -871,7 +873,67 @@ static int test_ode_handlers_once(void) {
     return 0;
 }
 
-TEST_MAIN(test_load_profiles, test_table_lookup_matches_linear, test_default_model_segments,
+
+/* Row 0 of the time series holds what acts at t = 0 (issue 17): a load applied from t = 0 is
+ * its full force at t = 0, and a hill-flv muscle's tension at t = 0 is what its state then
+ * determines: at rest (speed 0, fV = 1) with a rigid tendon, T = a F0 fL cos(alpha) + F0 fPE
+ * cos(alpha), the law's capacity at activation a. Written before any step, as the CSV's
+ * first row is. */
+static int test_row0_holds_t0_forces(void) {
+    const char *sets[] = {"sweep=null"};
+    if (load("scenes/loads.yaml", sets, 1)) return 1;
+    ElbowError err = {0, ""};
+    SimState *s = sim_create(&g_model, &err);
+    ENSURE(s);
+    ENSURE(s->time == 0.0 && s->step == 0);
+    int n = output_columns(&g_model, NULL, 0);
+    OutputColumn *cols = calloc((size_t)n, sizeof *cols);
+    double *row = calloc((size_t)n, sizeof *row);
+    ENSURE(cols && row);
+    output_columns(&g_model, cols, n);
+    output_row_values(s, row);
+    int fy = -1, nt = 0, checked = 0;
+    for (int k = 0; k < n; k++)
+        if (!strcmp(cols[k].name, "load_weight_fy_N")) fy = k;
+    ENSURE(fy >= 0);
+    /* the scene's 2 kg weight, on from t = 0 */
+    ENSURE_NEAR(row[fy], -2.0 * 9.81, 0.02);
+    double f0[3];
+    sim_load_at(&g_model.loads[0], 0.0, f0);
+    ENSURE(row[fy] == f0[1]);
+    for (int i = 0; i < g_model.nmuscles; i++) {
+        const MuscleDef *md = &g_model.muscles[i];
+        if (md->law != MUSCLE_HILL_FLV) continue;
+        const MuscleState *ms = &s->muscle[i];
+        double active, passive;
+        muscle_law_class(md->law)->capacity(model_law_params(md, md->law), ms->length, 0.0, &active, &passive);
+        char name[OUTPUT_COLUMN_NAME_MAX];
+        snprintf(name, sizeof name, "%s_tension_N", md->name);
+        for (int k = 0; k < n; k++)
+            if (!strcmp(cols[k].name, name)) {
+                ENSURE_NEAR(row[k], ms->activation * active + passive, 1e-6 * (1.0 + active + passive));
+                if (row[k] > 0) nt++;
+                checked++;
+            }
+    }
+    ENSURE(checked == g_model.nmuscles); /* every muscle of the scene is hill-flv */
+    ENSURE(nt >= 3);                     /* the three driven flexors at least pull at t = 0 */
+    /* and row 0 continues into row 1 (no jump from 0 N to the first step's tension) */
+    double *row1 = calloc((size_t)n, sizeof *row1);
+    ENSURE(row1);
+    ENSURE(sim_step(s) == 0);
+    output_row_values(s, row1);
+    ENSURE(row1[fy] == row[fy]);
+    for (int k = 0; k < n; k++)
+        if (strstr(cols[k].name, "_tension_N")) ENSURE_NEAR(row1[k], row[k], 0.05 * fabs(row[k]) + 0.5);
+    free(row1);
+    free(row);
+    free(cols);
+    sim_destroy(s);
+    return 0;
+}
+
+TEST_MAIN(test_row0_holds_t0_forces, test_load_profiles, test_table_lookup_matches_linear, test_default_model_segments,
           test_gravity_sign, test_pronation_sign, test_two_dof_ball_amotor, test_two_dof_hinge,
           test_hinge_equals_ball_amotor, test_pendulum_small_amplitude,
           test_pendulum_from_horizontal_and_energy, test_static_load_reaction, test_limits_and_locks,
