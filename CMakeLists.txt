@@ -120,6 +120,7 @@ elbow_layer(elbow_app
   src/api.c         # the public C API (include/elbowsim/elbowsim.h)
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
+  src/report.c      # the run report page: report.html of a run folder
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
 

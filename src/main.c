@@ -9,40 +9,187 @@
 #include "interrupt.h"
 #include "output.h"
 #include "plot.h"
+#include "report.h"
 #include "run.h"
 #include "scene.h"
 #include "study.h"
 
 #define MAX_OVERRIDES 256
 
+/* every subcommand's options: what its --help lists and the only options its parser accepts */
+typedef struct {
+    const char *name;  /* "--set" */
+    const char *alt;   /* a short spelling ("-q") or NULL */
+    const char *arg;   /* its value ("KEY=VALUE") or NULL for a flag */
+    const char *help;  /* one line */
+} CliOption;
+
+typedef struct {
+    const char *name;       /* "run" */
+    const char *synopsis;   /* after "elbowsim <name> " */
+    const char *what;       /* one paragraph */
+    const CliOption *opts;
+    int nopts;
+} CliCommand;
+
+#define OPT_SET {"--set", NULL, "KEY=VALUE", "override one scene value, e.g. --set experiment.duration=2 or --set 'experiment.gravity=[0, 0, -9.81]' (repeatable)"}
+#define OPT_QUIET {"--quiet", "-q", NULL, "no progress, no summary, no warnings on the terminal (errors still go to stderr)"}
+#define OPT_FORCE {"--force", NULL, NULL, "replace an existing run folder of the same name (only a folder elbowsim made)"}
+#define OPT_NOPLOTS {"--no-plots", NULL, NULL, "skip the PNG figures (made by default next to the results)"}
+#define OPT_HELP {"--help", "-h", NULL, "this help"}
+#define N_OPTS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+static const CliOption run_opts[] = {
+    OPT_SET,
+    OPT_FORCE,
+    OPT_QUIET,
+    {"--frames", NULL, NULL, "render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)"},
+    {"--video", NULL, NULL, "also assemble frames.mp4 with ffmpeg, if installed (implies --frames)"},
+    OPT_NOPLOTS,
+    {"--format", NULL, "LIST", "time-series formats, a comma list of csv, hdf5, sto (overrides output.format; csv is always written)"},
+    {"--no-report", NULL, NULL, "skip report.html (made by default in the run folder)"},
+    {"--allow-large", NULL, NULL, "run even if the estimated output is larger than the free disk space"},
+    OPT_HELP,
+};
+static const CliOption check_opts[] = {OPT_SET, OPT_QUIET, OPT_HELP};
+static const CliOption moment_arm_opts[] = {
+    {"--coordinate", NULL, "flexion|pronation", "the coordinate swept over its range (default flexion; the other held at its initial value)"},
+    {"--step", NULL, "DEG", "step of the sweep in degrees, in (0.01, 90] (default 10)"},
+    {"--units", NULL, "cm|m", "unit of the moment arms (default m; the README's tables are in cm)"},
+    OPT_SET,
+    OPT_HELP,
+};
+static const CliOption invdyn_opts[] = {
+    {"--motion", NULL, "FILE", "the motion: .mot or .sto (OpenSim, inDegrees honoured) or .csv with time_s, flexion_deg[, pronation_deg]"},
+    {"--cutoff", NULL, "HZ", "low-pass cut-off of the motion in Hz (default 6, zero-lag 4th-order Butterworth; 0 = none)"},
+    {"--passive", NULL, NULL, "include the passive muscle forces and the joint damping"},
+    OPT_SET, OPT_FORCE, OPT_QUIET, OPT_NOPLOTS, OPT_HELP,
+};
+static const CliOption staticopt_opts[] = {
+    {"--motion", NULL, "FILE", "the motion: .mot or .sto (OpenSim, inDegrees honoured) or .csv with time_s, flexion_deg[, pronation_deg]"},
+    {"--pose", NULL, "flexion=DEG,pronation=DEG", "one pose instead of a motion"},
+    {"--exponent", NULL, "P", "minimise sum a^P, P in [1, 10] (default 2)"},
+    {"--cutoff", NULL, "HZ", "low-pass cut-off of the motion in Hz (default 6; 0 = none)"},
+    OPT_SET, OPT_FORCE, OPT_QUIET, OPT_NOPLOTS, OPT_HELP,
+};
+static const CliOption plot_opts[] = {OPT_QUIET, OPT_HELP};
+static const CliOption report_opts[] = {OPT_QUIET, OPT_HELP};
+static const CliOption schema_opts[] = {{"--markdown", NULL, NULL, "a markdown table (the README's scene reference) instead of text"}, OPT_HELP};
+
+static const CliCommand commands[] = {
+    {"run", "<scene.yaml> [options]",
+     "Simulate the scene. Outputs go to <output.root>/<output.name>/ (written to a temporary folder, renamed at the end):\n"
+     "timeseries.csv (and timeseries.sto with --format sto), scene.resolved.yaml, metadata.yaml, figures, report.html.\n"
+     "A scene with sweep: runs once per value. On a terminal it shows progress; off a terminal a line every 10 s\n"
+     "once the run has lasted that long.",
+     run_opts, N_OPTS(run_opts)},
+    {"check", "<scene.yaml> [options]", "Validate the scene and its meshes (every sweep value too) without simulating.",
+     check_opts, N_OPTS(check_opts)},
+    {"moment-arms", "<scene.yaml> [options]",
+     "Print every muscle's moment arm (-dL/dq, exact) over the range of one coordinate, as CSV.", moment_arm_opts,
+     N_OPTS(moment_arm_opts)},
+    {"inverse-dynamics", "<scene.yaml> --motion FILE [options]",
+     "Net flexion/pronation moments a motion needs, and the joint reactions (inverse_dynamics.csv and .sto).",
+     invdyn_opts, N_OPTS(invdyn_opts)},
+    {"static-opt", "<scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [options]",
+     "Muscle activations minimising sum a^P for the moments of a motion; without --motion or --pose: the scene's\n"
+     "initial pose (a sweep: one case per value).",
+     staticopt_opts, N_OPTS(staticopt_opts)},
+    {"plot", "<run-folder>", "Remake the figures of a run (or a sweep) from its timeseries.csv (sweep.csv).", plot_opts,
+     N_OPTS(plot_opts)},
+    {"report", "<run-folder>",
+     "Write <run-folder>/report.html: one self-contained page (nothing fetched from the network) with the figures,\n"
+     "a frame scrubber when frames exist, the model report (masses, muscles, moment arms), the warnings, the\n"
+     "resolved scene and the metadata.",
+     report_opts, N_OPTS(report_opts)},
+    {"schema", "[--markdown]", "Every scene key: unit, default, range, meaning.", schema_opts, N_OPTS(schema_opts)},
+};
+#define NCOMMANDS N_OPTS(commands)
+
+static const char exit_codes[] = "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
+                                 "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n";
+
+static const CliCommand *find_command(const char *name) {
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(commands[i].name, name)) return &commands[i];
+    return NULL;
+}
+
+/* the option a names ("--set" also as "--set=VALUE"), NULL if the command has none such */
+static const CliOption *find_option(const CliCommand *c, const char *a, int *inline_value) {
+    *inline_value = 0;
+    for (int i = 0; i < c->nopts; i++) {
+        const CliOption *o = &c->opts[i];
+        size_t n = strlen(o->name);
+        if (!strcmp(a, o->name) || (o->alt && !strcmp(a, o->alt))) return o;
+        if (!strcmp(o->name, "--set") && !strncmp(a, o->name, n) && a[n] == '=') { /* --set=KEY=VALUE */
+            *inline_value = 1;
+            return o;
+        }
+    }
+    return NULL;
+}
+
+static void command_help(FILE *f, const CliCommand *c) {
+    fprintf(f, "usage: elbowsim %s %s\n\n%s\n\noptions:\n", c->name, c->synopsis, c->what);
+    for (int i = 0; i < c->nopts; i++) {
+        const CliOption *o = &c->opts[i];
+        char head[96];
+        snprintf(head, sizeof head, "%s%s%s%s%s", o->name, o->alt ? ", " : "", o->alt ? o->alt : "", o->arg ? " " : "",
+                 o->arg ? o->arg : "");
+        fprintf(f, "  %-34s %s\n", head, o->help);
+    }
+    fprintf(f, "\n%s", exit_codes);
+}
+
 static void usage(FILE *f) {
-    fprintf(f,
-            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--allow-large]\n"
-            "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
-            "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
-            "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
-            "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
-            "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
-            "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
-            "       elbowsim --version | --help\n"
-            "\n"
-            "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
-            "  check   validate the scene and its meshes without simulating\n"
-            "  --set   override one scene value, e.g. --set experiment.duration=2\n"
-            "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
-            "  --force replace an existing run folder of the same name\n"
-            "  --frames render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)\n"
-            "  --video also assemble frames.mp4 with ffmpeg, if installed\n"
-            "  --no-plots skip the PNG figures (made by default next to timeseries.csv)\n"
-            "  --allow-large run even if the estimated output is larger than the free disk space\n"
-            "  inverse-dynamics  net flexion/pronation moments of a motion (and the joint reactions)\n"
-            "  static-opt        muscle activations minimising sum a^P (default 2) for those moments;\n"
-            "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
-            "  --cutoff  low-pass cut-off of the motion [Hz], default 6 (zero-lag 4th-order Butterworth); 0 = none\n"
-            "  --passive inverse dynamics: include the passive muscle forces and the joint damping\n"
-            "\n"
-            "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
-            "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
+    fputs("usage: elbowsim <command> [arguments]   (elbowsim <command> --help lists a command's options)\n\n", f);
+    for (int i = 0; i < NCOMMANDS; i++) {
+        const char *w = commands[i].what;
+        fprintf(f, "  %-17s %.*s\n", commands[i].name, (int)(strchr(w, '.') ? strchr(w, '.') - w : (long)strlen(w)), w);
+    }
+    fputs("  --version         the version\n  --help            this list\n\n", f);
+    fputs(exit_codes, f);
+}
+
+/* every argument of argv[2..] that looks like an option must be one of the command's; --help
+ * anywhere prints its help. Returns -1 to go on, else the exit code. */
+static int check_options(const CliCommand *c, int argc, char **argv) {
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (a[0] != '-' || !a[1]) continue;
+        int inline_value;
+        const CliOption *o = find_option(c, a, &inline_value);
+        if (!o) {
+            fprintf(stderr, "elbowsim %s: unknown option '%s'\n", c->name, a);
+            command_help(stderr, c);
+            return ELBOW_EXIT_USAGE;
+        }
+        if (!strcmp(o->name, "--help")) {
+            command_help(stdout, c);
+            return 0;
+        }
+        if (o->arg && !inline_value) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "elbowsim %s: %s needs a value (%s)\n", c->name, o->name, o->arg);
+                return ELBOW_EXIT_USAGE;
+            }
+            i++; /* its value, whatever it looks like */
+        }
+    }
+    return -1;
+}
+
+/* --format csv,sto -> the override output.format=[csv, sto] (the scene reader checks the names) */
+static const char *format_override(const char *list, char *buf, size_t cap) {
+    size_t n = (size_t)snprintf(buf, cap, "output.format=[");
+    for (const char *p = list; *p && n + 4 < cap; p++) {
+        if (*p == ',') buf[n++] = ',', buf[n++] = ' ';
+        else if (*p == '[' || *p == ']' || *p == '{' || *p == '}' || *p == '#' || *p == '\n') buf[n++] = '?';
+        else buf[n++] = *p;
+    }
+    snprintf(buf + n, cap - n, "]");
+    return buf;
 }
 
 /* stdout must have reached its destination: a failed write (a full disk, /dev/full, a closed
@@ -60,6 +207,27 @@ static int stdout_checked(int rc) {
 
 static int real_main(int argc, char **argv);
 
+/* report <run-folder> [--quiet] */
+static int report_main(int argc, char **argv) {
+    const char *dir = NULL;
+    int quiet = 0;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
+        else if (dir) {
+            fprintf(stderr, "elbowsim: report: one run folder at a time (got '%s' and '%s')\n", dir, argv[i]);
+            return ELBOW_EXIT_USAGE;
+        } else dir = argv[i];
+    }
+    if (!dir) {
+        fprintf(stderr, "elbowsim: usage: elbowsim report <run-folder>\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    int rc = report_write(dir, quiet, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
+
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
@@ -72,12 +240,13 @@ static int study_main(const char *cmd, int argc, char **argv) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         char *end;
-        if (!strcmp(a, "--set") && v) {
+        if ((!strcmp(a, "--set") && v) || !strncmp(a, "--set=", 6)) {
             if (o.noverrides >= MAX_OVERRIDES) {
                 fprintf(stderr, "elbowsim: at most %d --set overrides\n", MAX_OVERRIDES);
                 return ELBOW_EXIT_USAGE;
             }
-            overrides[o.noverrides++] = v, i++;
+            if (a[5] == '=') overrides[o.noverrides++] = a + 6;
+            else overrides[o.noverrides++] = v, i++;
         } else if (!strcmp(a, "--motion") && v) {
             o.motion = v, i++;
         } else if (!strcmp(a, "--pose") && v) {
@@ -139,13 +308,23 @@ static int real_main(int argc, char **argv) {
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        usage(stdout);
+        if (argc > 2 && find_command(argv[2])) command_help(stdout, find_command(argv[2])); /* help <command> */
+        else usage(stdout);
         return 0;
     }
     if (!strcmp(cmd, "--version")) {
         printf("elbowsim %s\n", ELBOW_VERSION);
         return 0;
     }
+    const CliCommand *command = find_command(cmd);
+    if (!command) {
+        fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
+        usage(stderr);
+        return ELBOW_EXIT_USAGE;
+    }
+    int orc = check_options(command, argc, argv);
+    if (orc >= 0) return orc;
+    if (!strcmp(cmd, "report")) return report_main(argc, argv);
     if (!strcmp(cmd, "schema")) {
         if (argc > 3 || (argc == 3 && strcmp(argv[2], "--markdown"))) {
             fprintf(stderr, "elbowsim: usage: elbowsim schema [--markdown]\n");
@@ -155,6 +334,13 @@ static int real_main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "plot")) {
+        int plot_quiet = 0;
+        for (int i = 2; i < argc; i++)
+            if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) {
+                plot_quiet = 1;
+                memmove(argv + i, argv + i + 1, (size_t)(argc - i - 1) * sizeof *argv);
+                argc--, i--;
+            }
         if (argc != 3 || argv[2][0] == '-') {
             fprintf(stderr, "elbowsim: usage: elbowsim plot <run-folder>\n");
             return ELBOW_EXIT_USAGE;
@@ -188,18 +374,17 @@ static int real_main(int argc, char **argv) {
             fprintf(stderr, "elbowsim: error: %s\n", perr.msg);
             return rc;
         }
-        for (int i = 0; i < made.n; i++) printf("%s/%s\n", argv[2], made.name[i]);
+        if (!plot_quiet)
+            for (int i = 0; i < made.n; i++) printf("%s/%s\n", argv[2], made.name[i]);
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
-        fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
-        usage(stderr);
-        return ELBOW_EXIT_USAGE;
-    }
     const char *scene = NULL;
-    const char *overrides[MAX_OVERRIDES];
+    const char *overrides[MAX_OVERRIDES + 1];
+    char format_set[512];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
+    int report = 1, units_cm = 0;
+    const char *format = NULL;
     double step_deg = 10;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -229,6 +414,17 @@ static int real_main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
+        } else if (!strcmp(a, "--units") && i + 1 < argc) {
+            const char *u = argv[++i];
+            if (strcmp(u, "cm") && strcmp(u, "m")) {
+                fprintf(stderr, "elbowsim: --units takes cm or m, not '%s'\n", u);
+                return ELBOW_EXIT_USAGE;
+            }
+            units_cm = !strcmp(u, "cm");
+        } else if (!strcmp(a, "--format") && i + 1 < argc) {
+            format = argv[++i];
+        } else if (!strcmp(a, "--no-report")) {
+            report = 0;
         } else if (!strcmp(a, "--no-plots")) {
             plots = 0;
         } else if (!strcmp(a, "--frames")) {
@@ -254,15 +450,17 @@ static int real_main(int argc, char **argv) {
     }
     if (!scene) {
         fprintf(stderr, "elbowsim: %s needs a scene file\n", cmd);
-        usage(stderr);
+        command_help(stderr, command);
         return ELBOW_EXIT_USAGE;
     }
+    /* --format wins over the scene and every --set: applied last */
+    if (format) overrides[noverrides++] = format_override(format, format_set, sizeof format_set);
     ElbowError err = {0, ""};
     if (!strcmp(cmd, "moment-arms")) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
-        if (!rc) rc = run_moment_arm_table(m, coordinate, step_deg, stdout, &err);
+        if (!rc) rc = run_moment_arm_table_units(m, coordinate, step_deg, units_cm, stdout, &err);
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         model_free(m);
         free(m);
@@ -274,7 +472,7 @@ static int real_main(int argc, char **argv) {
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
         if (!rc) rc = run_check_sweep(scene, overrides, noverrides, m, &err); /* as `run` checks them */
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
-        else {
+        else if (!quiet) {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
             printf("elbowsim: %s is valid: %d bodies, %d loads\n", scene, m->nbodies, m->nloads);
         }
@@ -286,7 +484,7 @@ static int real_main(int argc, char **argv) {
      * yet); from the first output on it ends the run as <name>.interrupted */
     elbow_interrupt_set_loading(1);
     run_install_signal_handlers();
-    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large};
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
     if (rc) {

@@ -183,7 +183,13 @@ typedef struct {
     char root[ELBOW_PATH_MAX]; /* output root folder ("out") */
     char name[ELBOW_NAME_MAX]; /* run folder name under root (default: scene file stem) */
     int record_every;          /* write a CSV row every N steps */
+    unsigned formats;          /* output.format: bit (1u << OutputFormat) per time-series file
+                                  format written; default csv only */
 } OutputDef;
+
+/* output.format / --format: the time-series file formats of a run */
+typedef enum { OUTPUT_FORMAT_CSV = 0, OUTPUT_FORMAT_HDF5, OUTPUT_FORMAT_STO, OUTPUT_FORMAT_COUNT } OutputFormat;
+#define OUTPUT_FORMAT_BIT(f) (1u << (unsigned)(f))
 
 #define ELBOW_MAX_SWEEP 64
 
@@ -197,6 +203,7 @@ typedef struct {
 } SweepDef;
 
 /* ------------------------------------------------------------ enum names --- */
+extern const char *const output_format_names[OUTPUT_FORMAT_COUNT]; /* "csv", "hdf5", "sto" */
 /* How scene files spell each enum (index = enum value). The only copy: the schema
  * (scene_schema.c), the writer, render, plot and run messages all use these. */
 #define HUMEROULNAR_COUNT 2

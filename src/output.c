@@ -611,9 +611,89 @@ void output_abort(RunOutput *o) {
     output_folder_abort(&o->folder);
 }
 
+/* the rows of a CSV file (lines after the header); -1 if it cannot be read */
+static long count_rows(FILE *f) {
+    long lines = 0;
+    int c, last = '\n';
+    while ((c = getc(f)) != EOF) {
+        if (c == '\n') lines++;
+        last = c;
+    }
+    if (last != '\n') lines++;
+    if (ferror(f)) return -1;
+    rewind(f);
+    return lines - 1;
+}
+
+int output_write_sto(const char *csv_path, const char *sto_path, const char *name, ElbowError *err) {
+    FILE *in = fopen(csv_path, "r");
+    if (!in) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot read it back for the .sto: %s", csv_path, strerror(errno));
+    long rows = count_rows(in);
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len = rows >= 0 ? getline(&line, &cap, in) : -1;
+    if (len <= 0) {
+        free(line);
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: no header line to write the .sto from", csv_path);
+    }
+    line[strcspn(line, "\r\n")] = '\0';
+    /* the columns: count them and mark the ones in radians */
+    int ncols = 1;
+    for (const char *p = line; *p; p++) ncols += *p == ',';
+    unsigned char *rad = calloc((size_t)ncols, 1);
+    FILE *out = rad ? output_fopen_new(sto_path) : NULL;
+    if (!out) {
+        int e = rad ? errno : ENOMEM;
+        free(rad);
+        free(line);
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", sto_path, strerror(e));
+    }
+    fprintf(out, "%s\nversion=1\nnRows=%ld\nnColumns=%d\ninDegrees=yes\nendheader\n", name, rows, ncols);
+    int k = 0;
+    for (char *save = NULL, *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
+        size_t n = strlen(tok);
+        if (k) fputc('\t', out);
+        if (k == 0 && !strcmp(tok, "time_s")) fputs("time", out);
+        else if (n > 4 && !strcmp(tok + n - 4, "_rad")) {
+            rad[k] = 1;
+            fprintf(out, "%.*s_deg", (int)(n - 4), tok);
+        } else fputs(tok, out);
+    }
+    fputc('\n', out);
+    while ((len = getline(&line, &cap, in)) > 0) {
+        line[strcspn(line, "\r\n")] = '\0';
+        k = 0;
+        /* strsep keeps empty fields (strtok_r would merge them) */
+        for (char *p = line, *tok; (tok = strsep(&p, ",")) != NULL; k++) {
+            if (k) fputc('\t', out);
+            if (k < ncols && rad[k]) fprintf(out, "%.9g", strtod(tok, NULL) * (180.0 / ELBOW_PI));
+            else fputs(tok, out);
+        }
+        fputc('\n', out);
+    }
+    int read_failed = ferror(in);
+    free(rad);
+    free(line);
+    fclose(in);
+    if (read_failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: read failed while writing the .sto", csv_path);
+    }
+    return output_fclose_checked(out, sto_path, err);
+}
+
 int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const RunSummary *sum,
                   int force, ElbowError *err) {
     int io_failed = output_close_csv(o, err) != 0;
+    int sto = 0;
+    if (!io_failed && (m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_STO))) {
+        char sto_path[ELBOW_PATH_MAX + 256];
+        snprintf(sto_path, sizeof sto_path, "%s/timeseries.sto", o->folder.tmp_dir);
+        if (output_write_sto(o->csv_path, sto_path, m->output.name, err)) io_failed = 1;
+        else sto = 1;
+    }
     RunStatus status = io_failed ? RUN_FAILED : sum->status;
     const char *message = sum->message;
     if (io_failed && (!message || !message[0])) message = err->msg;
@@ -653,6 +733,7 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
         }
     }
     fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
+    if (sto) fprintf(f, "  storage: timeseries.sto\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {
         free(body);

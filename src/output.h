@@ -116,6 +116,13 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
                   int force, ElbowError *err);
 /* removes the temporary folder (error before the run started) */
 void output_abort(RunOutput *o);
+/* writes the time series at csv_path (a timeseries.csv this run wrote) as an OpenSim Storage
+ * file at sto_path (OpenSim's documented .sto: the name line, version=1, nRows, nColumns
+ * counting time, inDegrees, endheader, then tab-separated labels and rows; the first column
+ * is "time"). Angles are written in degrees (inDegrees=yes): the CSV's *_deg columns as they
+ * are, its *_rad columns converted and renamed *_deg; every other value is copied as
+ * written. 0 or ELBOW_EXIT_OUTPUT naming the file. */
+int output_write_sto(const char *csv_path, const char *sto_path, const char *name, ElbowError *err);
 
 /* run folders (also sweeps): makes root (refusing a symlinked root) and root/.name.tmp-*
  * with the marker metadata.yaml (kind "run" or "sweep") */

@@ -18,6 +18,7 @@
 #include "path.h"
 #include "plot.h"
 #include "render.h"
+#include "report.h"
 #include "scene.h"
 #include "vec3.h"
 
@@ -111,6 +112,10 @@ long run_moment_arms(const ElbowModel *m, int coordinate, double step_deg, doubl
 }
 
 int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err) {
+    return run_moment_arm_table_units(m, coordinate, step_deg, 0, f, err);
+}
+
+int run_moment_arm_table_units(const ElbowModel *m, int coordinate, double step_deg, int cm, FILE *f, ElbowError *err) {
     long rows = run_moment_arms(m, coordinate, step_deg, NULL, NULL, 0, err);
     double *q = malloc(((size_t)rows + 1) * sizeof *q);
     double *arms = malloc(((size_t)rows + 1) * ((size_t)m->nmuscles + 1) * sizeof *arms);
@@ -126,7 +131,7 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
         return (int)-got;
     }
     double other = coordinate == COORD_FLEXION ? m->experiment.initial_pronation : m->experiment.initial_flexion;
-    fprintf(f, "# moment arms [m] (-dL/dq, positive = %s) over %s; %s held at %.1f deg\n",
+    fprintf(f, "# moment arms [%s] (-dL/dq, positive = %s) over %s [deg]; %s held at %.1f deg\n", cm ? "cm" : "m",
             coordinate == COORD_FLEXION ? "flexor" : "pronator", coordinate_name((Coordinate)coordinate),
             coordinate_name(coordinate == COORD_FLEXION ? COORD_PRONATION : COORD_FLEXION), RAD2DEG(other));
     fprintf(f, "%s_deg", coordinate_name((Coordinate)coordinate));
@@ -134,7 +139,7 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
     fputc('\n', f);
     for (long r = 0; r < rows; r++) {
         fprintf(f, "%.1f", RAD2DEG(q[r]));
-        for (int i = 0; i < m->nmuscles; i++) fprintf(f, ",%.4f", arms[r * m->nmuscles + i]);
+        for (int i = 0; i < m->nmuscles; i++) fprintf(f, cm ? ",%.2f" : ",%.4f", (cm ? 100.0 : 1.0) * arms[r * m->nmuscles + i]);
         fputc('\n', f);
         if (ferror(f)) break;
     }
@@ -276,6 +281,11 @@ static int run_model_end(ElbowModel *m, SimState *s, int rc) {
 }
 
 static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err) {
+    if (opt->write_output && (m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_HDF5)))
+        return run_model_end(m, NULL, elbow_fail(err, ELBOW_EXIT_USAGE,
+                                                 "%s: output.format hdf5: this elbowsim has no HDF5 writer; it writes "
+                                                 "csv and sto",
+                                                 m->scene_path));
     int rc = finalize_model(m, err);
     if (rc) return run_model_end(m, NULL, rc);
     if (!opt->quiet)
@@ -435,6 +445,12 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         output_folder_retarget(&out.folder, video_warning, sizeof video_warning);
     }
     if (video_warning[0]) fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", video_warning);
+    /* the report page of a placed folder (derived from its files: a failure is a warning) */
+    if (opt->write_output && opt->report && res->out_dir[0] && output_is_run_folder(res->out_dir, NULL, 0)) {
+        ElbowError rerr = {0, ""};
+        if (report_write(res->out_dir, 1, &rerr) && !opt->quiet)
+            fprintf(stderr, "elbowsim: warning: no report.html: %s\n", rerr.msg);
+    }
     if (err->code == 0) {
         if (status == RUN_FAILED) elbow_fail(err, ELBOW_EXIT_SIM_FAULT, "simulation failed: %s", message);
         else if (status == RUN_INTERRUPTED) elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "%s", message);
@@ -446,8 +462,9 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         printf("  final flexion %.2f deg, pronation %.2f deg; worst joint gap %.2g m, ulna axial %.2g rad\n",
                RAD2DEG(s->flexion), RAD2DEG(s->pronation), res->max_residual, res->max_axial);
         if (res->out_dir[0])
-            printf("  outputs: %s/ (timeseries.csv, scene.resolved.yaml, metadata.yaml%s%s)\n", res->out_dir,
-                   opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "");
+            printf("  outputs: %s/ (timeseries.csv%s, scene.resolved.yaml, metadata.yaml%s%s%s)\n", res->out_dir,
+                   m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_STO) ? ", timeseries.sto" : "",
+                   opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "", opt->report ? ", report.html" : "");
         if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     return run_model_end(m, s, err->code);

@@ -18,6 +18,7 @@ typedef struct {
     int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
     int plots;                    /* 1 = PNG figures of the run next to its CSV */
     int allow_large;              /* 1 = run even if the estimated output exceeds the free space */
+    int report;                   /* 1 = report.html in the run folder once it is placed */
 } RunOptions;
 
 #define RUN_MAX_REPORTED_MUSCLES 64
@@ -64,5 +65,7 @@ long run_moment_arms(const ElbowModel *m, int coordinate, double step_deg, doubl
 /* prints the moment arm [m] of every muscle over the range of one coordinate (the other
  * held at its initial value) as CSV */
 int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err);
+/* the same in centimetres (cm = 1) or metres (cm = 0); the comment line names the unit */
+int run_moment_arm_table_units(const ElbowModel *m, int coordinate, double step_deg, int cm, FILE *f, ElbowError *err);
 
 #endif

@@ -772,6 +772,25 @@ static int read_output(Walk *w, ElbowModel *m, SNode *root) {
     char saved[512];
     push(w, "output", saved, sizeof saved);
     if (read_section(w, m, &scene_output_schema, o, &m->output)) return w->err->code;
+    SNode *fm = schema_take(o, "format");
+    if (fm) {
+        /* a list of format names (a single name is taken as a list of one) */
+        if (fm->kind != SN_SEQ && fm->kind != SN_SCALAR)
+            return schema_fail_at(w, fm, "format", "expected a list of csv, hdf5, sto, got %s", schema_kind_name(fm));
+        unsigned bits = 0;
+        int k = 0;
+        for (SNode *c = fm->kind == SN_SEQ ? fm->child : fm; c; c = fm->kind == SN_SEQ ? c->next : NULL, k++) {
+            char key[32];
+            snprintf(key, sizeof key, fm->kind == SN_SEQ ? "format[%d]" : "format", k);
+            int f = c->kind == SN_SCALAR ? model_enum_index(output_format_names, OUTPUT_FORMAT_COUNT, c->text) : -1;
+            if (f < 0)
+                return schema_fail_at(w, c, key, "expected one of csv, hdf5, sto, got %.60s",
+                                      c->kind == SN_SCALAR ? c->text : schema_kind_name(c));
+            bits |= OUTPUT_FORMAT_BIT(f);
+        }
+        if (!bits) return schema_fail_at(w, fm, "format", "expected at least one of csv, hdf5, sto");
+        m->output.formats = bits;
+    }
     pop(w, saved);
     return 0;
 }
@@ -978,6 +997,16 @@ static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const Schema
         if (!strcmp(n, "experiment")) return schema_write(f, &scene_experiment_schema, &m->experiment, indent + 2, 0, &wr);
         if (!strcmp(n, "output")) return schema_write(f, &scene_output_schema, &m->output, indent + 2, 0, &wr);
         if (!strcmp(n, "render")) return schema_write(f, &scene_render_schema, &m->render, indent + 2, 0, &wr);
+        return 0;
+    }
+    if (s == &scene_output_schema) { /* format: the list of names */
+        fputs(" [", f);
+        for (int k = 0, first = 1; k < OUTPUT_FORMAT_COUNT; k++)
+            if (m->output.formats & OUTPUT_FORMAT_BIT(k)) {
+                fprintf(f, "%s%s", first ? "" : ", ", output_format_names[k]);
+                first = 0;
+            }
+        fputs("]\n", f);
         return 0;
     }
     if (s == &scene_model_schema) {

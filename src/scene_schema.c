@@ -20,6 +20,7 @@
 const char *const humeroulnar_names[HUMEROULNAR_COUNT] = {"ball_amotor", "hinge"};
 const char *const load_profile_names[LOAD_PROFILE_COUNT] = {"constant", "step", "ramp", "table"};
 const char *const coordinate_names[COORDINATE_COUNT] = {"flexion", "pronation"};
+const char *const output_format_names[OUTPUT_FORMAT_COUNT] = {"csv", "hdf5", "sto"};
 const char *const camera_view_names[CAMERA_VIEW_COUNT] = {"front", "side", "top", "follow", "custom"};
 
 #define DEG (ELBOW_PI / 180.0) /* deg -> rad, exactly as DEG2RAD */
@@ -256,6 +257,8 @@ static const SchemaKey output_keys[] = {
     STR(OutputDef, "root", root, "out", 0, NULL, "output root (relative to the working directory)"),
     STR(OutputDef, "name", name, "", 0, "letters, digits, _-. (default: the scene file's name)", "run folder name under root"),
     INT(OutputDef, "record_every", record_every, "steps", 1, 1, 1e9, 0, "a CSV row every N steps"),
+    CUSTOM("format", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "[csv]", "a list of csv, hdf5, sto",
+           "time-series file formats (sto: OpenSim Storage next to the CSV; --format csv,sto overrides)"),
 };
 SECTION(scene_output_schema, "output", output_keys, "where the run goes");
 
@@ -326,6 +329,7 @@ void model_init(ElbowModel *m) {
     m3_identity(m->elbow.humerus_rotation); /* humerus_rotation_deg [0, 0, 0] */
     schema_defaults(&scene_experiment_schema, &m->experiment);
     schema_defaults(&scene_output_schema, &m->output);
+    m->output.formats = OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_CSV); /* output.format [csv] */
     schema_defaults(&scene_render_schema, &m->render);
 }
 
