@@ -231,6 +231,10 @@ if(ELBOW_BUILD_TESTS)
   add_test(NAME test_golden_change_detector COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_golden.sh $<TARGET_FILE:elbowsim>)
   elbow_add_test(test_nofollow)
   add_test(NAME test_bad_input COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_bad_input.sh $<TARGET_FILE:elbowsim>)
+  # every subcommand's --help names every option its parser accepts (issue 17)
+  add_test(NAME test_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_help.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
+  # OpenSim Storage out (--format sto), parsed by a reader of the documented format; .sto/.mot motions in
+  add_test(NAME test_sto COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sto.sh $<TARGET_FILE:elbowsim>)
   # install into a temporary prefix, build examples/hold_pose.c against it with pkg-config,
   # run it: it must hold 90 deg against a 2 kg load step. Not on a sanitizer build: a plain
   # `cc` program cannot load a library built with -fsanitize (the runtime must come first).

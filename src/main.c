@@ -27,6 +27,7 @@ typedef struct {
 typedef struct {
     const char *name;       /* "run" */
     const char *synopsis;   /* after "elbowsim <name> " */
+    const char *summary;    /* one line for elbowsim --help */
     const char *what;       /* one paragraph */
     const CliOption *opts;
     int nopts;
@@ -77,32 +78,32 @@ static const CliOption report_opts[] = {OPT_QUIET, OPT_HELP};
 static const CliOption schema_opts[] = {{"--markdown", NULL, NULL, "a markdown table (the README's scene reference) instead of text"}, OPT_HELP};
 
 static const CliCommand commands[] = {
-    {"run", "<scene.yaml> [options]",
+    {"run", "<scene.yaml> [options]", "simulate a scene: time series, figures, frames, report.html",
      "Simulate the scene. Outputs go to <output.root>/<output.name>/ (written to a temporary folder, renamed at the end):\n"
      "timeseries.csv (and timeseries.sto with --format sto), scene.resolved.yaml, metadata.yaml, figures, report.html.\n"
      "A scene with sweep: runs once per value. On a terminal it shows progress; off a terminal a line every 10 s\n"
      "once the run has lasted that long.",
      run_opts, N_OPTS(run_opts)},
-    {"check", "<scene.yaml> [options]", "Validate the scene and its meshes (every sweep value too) without simulating.",
+    {"check", "<scene.yaml> [options]", "validate a scene and its meshes without simulating", "Validate the scene and its meshes (every sweep value too) without simulating.",
      check_opts, N_OPTS(check_opts)},
-    {"moment-arms", "<scene.yaml> [options]",
+    {"moment-arms", "<scene.yaml> [options]", "every muscle's moment arm over one coordinate, as CSV",
      "Print every muscle's moment arm (-dL/dq, exact) over the range of one coordinate, as CSV.", moment_arm_opts,
      N_OPTS(moment_arm_opts)},
-    {"inverse-dynamics", "<scene.yaml> --motion FILE [options]",
+    {"inverse-dynamics", "<scene.yaml> --motion FILE [options]", "net joint moments and reactions of a motion",
      "Net flexion/pronation moments a motion needs, and the joint reactions (inverse_dynamics.csv and .sto).",
      invdyn_opts, N_OPTS(invdyn_opts)},
-    {"static-opt", "<scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [options]",
+    {"static-opt", "<scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [options]", "muscle activations for the moments of a motion or a pose",
      "Muscle activations minimising sum a^P for the moments of a motion; without --motion or --pose: the scene's\n"
      "initial pose (a sweep: one case per value).",
      staticopt_opts, N_OPTS(staticopt_opts)},
-    {"plot", "<run-folder>", "Remake the figures of a run (or a sweep) from its timeseries.csv (sweep.csv).", plot_opts,
+    {"plot", "<run-folder>", "remake a run's figures from its CSV", "Remake the figures of a run (or a sweep) from its timeseries.csv (sweep.csv).", plot_opts,
      N_OPTS(plot_opts)},
-    {"report", "<run-folder>",
+    {"report", "<run-folder>", "write a run folder's report.html",
      "Write <run-folder>/report.html: one self-contained page (nothing fetched from the network) with the figures,\n"
      "a frame scrubber when frames exist, the model report (masses, muscles, moment arms), the warnings, the\n"
      "resolved scene and the metadata.",
      report_opts, N_OPTS(report_opts)},
-    {"schema", "[--markdown]", "Every scene key: unit, default, range, meaning.", schema_opts, N_OPTS(schema_opts)},
+    {"schema", "[--markdown]", "every scene key: unit, default, range, meaning", "Every scene key: unit, default, range, meaning.", schema_opts, N_OPTS(schema_opts)},
 };
 #define NCOMMANDS N_OPTS(commands)
 
@@ -145,8 +146,7 @@ static void command_help(FILE *f, const CliCommand *c) {
 static void usage(FILE *f) {
     fputs("usage: elbowsim <command> [arguments]   (elbowsim <command> --help lists a command's options)\n\n", f);
     for (int i = 0; i < NCOMMANDS; i++) {
-        const char *w = commands[i].what;
-        fprintf(f, "  %-17s %.*s\n", commands[i].name, (int)(strchr(w, '.') ? strchr(w, '.') - w : (long)strlen(w)), w);
+        fprintf(f, "  %-17s %s\n", commands[i].name, commands[i].summary);
     }
     fputs("  --version         the version\n  --help            this list\n\n", f);
     fputs(exit_codes, f);
@@ -281,7 +281,7 @@ static int study_main(const char *cmd, int argc, char **argv) {
             o.plots = 0;
         } else if (a[0] == '-' || o.scene) {
             fprintf(stderr, "elbowsim: %s: unexpected argument '%s'\n", cmd, a);
-            usage(stderr);
+            command_help(stderr, find_command(cmd));
             return ELBOW_EXIT_USAGE;
         } else {
             o.scene = a;
