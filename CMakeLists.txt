@@ -235,6 +235,10 @@ if(ELBOW_BUILD_TESTS)
   add_test(NAME test_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_help.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
   # OpenSim Storage out (--format sto), parsed by a reader of the documented format; .sto/.mot motions in
   add_test(NAME test_sto COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sto.sh $<TARGET_FILE:elbowsim>)
+  if(ELBOW_WITH_RENDER AND ELBOW_WITH_PLOT)
+    # report.html in headless chromium (a test dependency: fails, never skips, without it)
+    add_test(NAME test_report COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh $<TARGET_FILE:elbowsim>)
+  endif()
   # install into a temporary prefix, build examples/hold_pose.c against it with pkg-config,
   # run it: it must hold 90 deg against a 2 kg load step. Not on a sanitizer build: a plain
   # `cc` program cannot load a library built with -fsanitize (the runtime must come first).

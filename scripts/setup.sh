@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config libode-dev libassimp-dev libfyaml-dev libpng-dev
           libosmesa6-dev libplplot-dev plplot-driver-cairo libnlopt-dev
-          python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas)
+          python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas
+          chromium)  # chromium: tests/test_report.sh opens report.html in a real headless browser
 
 missing=()
 for p in "${PACKAGES[@]}"; do

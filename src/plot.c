@@ -631,6 +631,10 @@ static void run_name(const char *dir, char *out, size_t cap) {
     b = b ? b + 1 : tmp;
     if (strcmp(b, ".") == 0 || strcmp(b, "..") == 0 || !*b) b = "";
     size_t len = strlen(b);
+    /* a run's figures are made in its temporary folder (output.h: .<name>.tmp-<pid>-<n>):
+     * they are titled with the name the folder takes */
+    const char *t = b[0] == '.' ? strstr(b, ".tmp-") : NULL;
+    if (t && t > b + 1) b++, len = (size_t)(t - b);
     if (len >= cap) len = cap - 1;
     memcpy(out, b, len);
     out[len] = '\0';

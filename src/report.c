@@ -2,6 +2,7 @@
 #include "report.h"
 
 #include <dirent.h>
+#include <limits.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -90,7 +91,7 @@ static const char report_css[] =
     "h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:1.6em}"
     "table{border-collapse:collapse;font-size:.85em}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
     "th:first-child,td:first-child{text-align:left}pre{background:#f6f6f6;padding:.6em;overflow:auto;max-height:28em;"
-    "font-size:.8em}.fig img{max-width:100%;border:1px solid #ddd;margin:.3em 0}.warn{color:#a40}"
+    "font-size:.8em}.fig figure{display:inline-block;width:47%;margin:.5em 1%;vertical-align:top}.fig img{max-width:100%;border:1px solid #ddd;margin:.3em 0}.warn{color:#a40}"
     "#player img{max-width:100%;border:1px solid #ddd;display:block}#player input{width:70%}"
     "#selftest{font-family:monospace}";
 
@@ -99,7 +100,9 @@ static const char report_css[] =
  * (every image loaded, the scrubber changes the frame, play advances it) for headless checks */
 static const char report_js[] =
     "(function(){'use strict';\n"
-    "var errors=[];window.addEventListener('error',function(e){errors.push(String(e.message||e));});\n"
+    "var errors=[];window.addEventListener('error',function(e){errors.push(String(e.message||e));},true);\n"
+    "var consoleError=console.error;console.error=function(){errors.push(Array.prototype.join.call(arguments,' '));\n"
+    "  return consoleError.apply(console,arguments);};\n"
     "var P=document.getElementById('player'),img=null,slider=null,btn=null,label=null,timer=null,n=0,fps=10;\n"
     "function name(i){var s=String(i);while(s.length<6)s='0'+s;return 'frames/frame_'+s+'.png';}\n"
     "function show(i){i=Math.max(1,Math.min(n,i|0));slider.value=String(i);img.src=name(i);\n"
@@ -236,8 +239,10 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
     int rc = 0;
     if (!f) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", tmp, strerror(errno));
     if (!rc) {
-        const char *base = strrchr(dir, '/');
-        base = base && base[1] ? base + 1 : dir;
+        char real[PATH_MAX];
+        const char *named = realpath(dir, real) ? real : dir;
+        const char *base = strrchr(named, '/');
+        base = base && base[1] ? base + 1 : named;
         fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>elbowsim run: ", f);
         html_text(f, base);
         fprintf(f, "</title>\n<style>%s</style>\n</head><body>\n<h1>elbowsim run: ", report_css);
