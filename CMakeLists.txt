@@ -235,6 +235,8 @@ if(ELBOW_BUILD_TESTS)
   add_test(NAME test_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_help.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
   # OpenSim Storage out (--format sto), parsed by a reader of the documented format; .sto/.mot motions in
   add_test(NAME test_sto COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sto.sh $<TARGET_FILE:elbowsim>)
+  # a run folder moved elsewhere (its project deleted) re-runs from its resolved scene bit for bit
+  add_test(NAME test_portable_run COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_portable_run.sh $<TARGET_FILE:elbowsim>)
   if(ELBOW_WITH_RENDER AND ELBOW_WITH_PLOT)
     # report.html in headless chromium (a test dependency: fails, never skips, without it)
     add_test(NAME test_report COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh $<TARGET_FILE:elbowsim>)

@@ -395,7 +395,12 @@ void output_estimate(const ElbowModel *m, int frames, OutputEstimate *e) {
         e->frames = (long)fmin(nf, 9e18);
         e->frame_bytes = nf * (double)m->render.width * (double)m->render.height * 3.0 / OUTPUT_PNG_RATIO;
     }
-    e->total_bytes = e->csv_bytes + e->frame_bytes;
+    /* the copies of the meshes (output_open) */
+    for (int i = 0; i < m->nbodies; i++) {
+        struct stat st;
+        if (m->bodies[i].mesh_path[0] && stat(m->bodies[i].mesh_path, &st) == 0) e->mesh_bytes += (double)st.st_size;
+    }
+    e->total_bytes = e->csv_bytes + e->frame_bytes + e->mesh_bytes;
 }
 
 int output_check_space(const char *root, const OutputEstimate *e, ElbowError *err) {
@@ -560,10 +565,64 @@ int output_close_csv(RunOutput *o, ElbowError *err) {
     return rc;
 }
 
+/* copies the file at from to the new file to (O_EXCL); 0 or ELBOW_EXIT_OUTPUT */
+static int copy_file(const char *from, const char *to, ElbowError *err) {
+    FILE *in = fopen(from, "rb");
+    if (!in) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot read it to copy it into the run folder: %s", from, strerror(errno));
+    FILE *out = output_fopen_new(to);
+    if (!out) {
+        int e = errno;
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", to, strerror(e));
+    }
+    char buf[65536];
+    size_t n;
+    int failed = 0;
+    int e = 0;
+    while (!failed && (n = fread(buf, 1, sizeof buf, in)) > 0) {
+        errno = 0;
+        failed = fwrite(buf, 1, n, out) != n;
+        if (failed) e = errno ? errno : EIO;
+    }
+    int read_failed = ferror(in);
+    fclose(in);
+    if (failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", to, strerror(e));
+    }
+    if (read_failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: read failed while copying it into the run folder", from);
+    }
+    return output_fclose_checked(out, to, err);
+}
+
 int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
     memset(o, 0, sizeof *o);
     if (output_folder_open(&o->folder, m->output.root, m->output.name, "run", force, err)) return err->code;
     char path[ELBOW_PATH_MAX + 256];
+    /* the meshes travel with the run: copies in meshes/, named relative to the resolved scene,
+     * so that the folder can be moved or shared and still re-run bit for bit */
+    int nmeshes = 0;
+    for (int i = 0; i < m->nbodies; i++) nmeshes += m->bodies[i].mesh_path[0] != '\0';
+    if (nmeshes) {
+        snprintf(path, sizeof path, "%s/" OUTPUT_MESH_DIR, o->folder.tmp_dir);
+        if (mkdir(path, 0777) != 0) {
+            int e = errno;
+            output_abort(o);
+            return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
+        }
+        for (int i = 0; i < m->nbodies; i++) {
+            if (!m->bodies[i].mesh_path[0]) continue;
+            char name[ELBOW_NAME_MAX + 32], copy[sizeof o->folder.tmp_dir + sizeof name + 16];
+            scene_resolved_mesh_name(&m->bodies[i], name, sizeof name);
+            snprintf(copy, sizeof copy, "%s/" OUTPUT_MESH_DIR "/%s", o->folder.tmp_dir, name);
+            if (copy_file(m->bodies[i].mesh_path, copy, err)) {
+                output_abort(o);
+                return err->code;
+            }
+        }
+    }
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", o->folder.tmp_dir);
     FILE *f = output_fopen_new(path);
     if (!f) {
@@ -571,7 +630,7 @@ int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
     }
-    int bad = scene_write_resolved(m, f);
+    int bad = scene_write_resolved_in(m, nmeshes ? OUTPUT_MESH_DIR : NULL, f);
     int e = errno;
     if (output_fclose_checked(f, path, err) || bad) {
         output_abort(o);
@@ -733,6 +792,11 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
         }
     }
     fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
+    for (int i = 0, first = 1; i < m->nbodies; i++)
+        if (m->bodies[i].mesh_path[0]) {
+            if (first) fputs("  meshes: " OUTPUT_MESH_DIR "/\n", f);
+            first = 0;
+        }
     if (sto) fprintf(f, "  storage: timeseries.sto\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {

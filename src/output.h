@@ -22,6 +22,9 @@
 #include "model.h"
 #include "sim.h"
 
+/* a run folder's copies of its meshes, which its scene.resolved.yaml names */
+#define OUTPUT_MESH_DIR "meshes"
+
 /* the marker line of metadata.yaml in every folder elbowsim makes */
 #define OUTPUT_FORMAT "elbowsim-run 1"
 
@@ -88,6 +91,7 @@ typedef struct {
     double csv_bytes;      /* rows x columns x OUTPUT_BYTES_PER_VALUE */
     long frames;
     double frame_bytes;    /* frames x width x height x 3 / OUTPUT_PNG_RATIO */
+    double mesh_bytes;     /* the copies of the meshes in meshes/ */
     double total_bytes;
 } OutputEstimate;
 

@@ -896,14 +896,20 @@ int scene_load(const char *path, const char *const *overrides, int noverrides, E
 /* The schema writes every key; what follows decides only what is left out (keys whose
  * presence means something: density vs mass, a profile's table) and writes the lists. */
 
+/* the writer's context: the model, and where its meshes are named (NULL: their real paths) */
+typedef struct {
+    const ElbowModel *m;
+    const char *mesh_dir;
+} ResolvedCtx;
+
 static const char *write_ref_name(void *ctx, const SchemaKey *k, int i) {
-    const ElbowModel *m = ctx;
+    const ElbowModel *m = ((const ResolvedCtx *)ctx)->m;
     if (!strcmp(k->unit, "body")) return i < m->nbodies ? m->bodies[i].name : NULL;
     return i < m->nneurons ? m->neurons[i].name : NULL;
 }
 
 static int write_omit(void *ctx, const SchemaSection *s, const SchemaKey *k, const void *obj) {
-    const ElbowModel *m = ctx;
+    const ElbowModel *m = ((const ResolvedCtx *)ctx)->m;
     const char *n = k->name;
     if (s == &scene_schema) return !strcmp(n, "sweep"); /* the resolved scene is one run */
     if (s == &scene_model_schema) {
@@ -961,8 +967,8 @@ static void write_row(FILE *f, const double *v, int n, int indent) {
 
 static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const SchemaKey *k, const void *obj, int indent);
 
-static const SchemaWriter *resolved_writer(const ElbowModel *m, SchemaWriter *wr) {
-    wr->ctx = (void *)m;
+static const SchemaWriter *resolved_writer(const ResolvedCtx *rc, SchemaWriter *wr) {
+    wr->ctx = (void *)rc;
     wr->ref_name = write_ref_name;
     wr->omit = write_omit;
     wr->custom = write_custom;
@@ -987,9 +993,10 @@ static int write_named(FILE *f, const SchemaSection *s, const void *first, size_
 }
 
 static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const SchemaKey *k, const void *obj, int indent) {
-    const ElbowModel *m = ctx;
+    const ResolvedCtx *rc = ctx;
+    const ElbowModel *m = rc->m;
     SchemaWriter wr;
-    resolved_writer(m, &wr);
+    resolved_writer(rc, &wr);
     const char *n = k->name;
     if (s == &scene_schema) {
         fputc('\n', f);
@@ -1027,7 +1034,12 @@ static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const Schema
         char real[PATH_MAX];
         const BodyDef *b = obj;
         fputc(' ', f);
-        schema_write_string(f, realpath(b->mesh_path, real) ? real : b->mesh_path);
+        if (rc->mesh_dir) {
+            char name[ELBOW_NAME_MAX + 32];
+            scene_resolved_mesh_name(b, name, sizeof name);
+            snprintf(real, sizeof real, "%s/%s", rc->mesh_dir, name);
+            schema_write_string(f, real);
+        } else schema_write_string(f, realpath(b->mesh_path, real) ? real : b->mesh_path);
         fputc('\n', f);
         return 0;
     }
@@ -1073,11 +1085,23 @@ static int write_custom(void *ctx, FILE *f, const SchemaSection *s, const Schema
     return 0;
 }
 
-int scene_write_resolved(const ElbowModel *m, FILE *f) {
+void scene_resolved_mesh_name(const BodyDef *b, char *out, size_t cap) {
+    const char *slash = strrchr(b->mesh_path, '/');
+    const char *dot = strrchr(slash ? slash + 1 : b->mesh_path, '.');
+    /* the extension as it was (assimp picks the format by it); body names are plain names */
+    snprintf(out, cap, "%s%.16s", b->name, dot ? dot : "");
+}
+
+int scene_write_resolved_in(const ElbowModel *m, const char *mesh_dir, FILE *f) {
     fputs("# fully resolved scene written by elbowsim " ELBOW_VERSION " from ", f);
     for (const char *p = m->scene_path; *p; p++) fputc(*p == '\n' || *p == '\r' ? ' ' : *p, f);
-    fputs("\n# every key with its value in effect; mesh paths as resolved\n", f);
+    if (mesh_dir)
+        fprintf(f, "\n# every key with its value in effect; the meshes are copies in %s/ next to this file\n", mesh_dir);
+    else fputs("\n# every key with its value in effect; mesh paths as resolved\n", f);
+    ResolvedCtx rc = {m, mesh_dir};
     SchemaWriter wr;
-    if (schema_write(f, &scene_schema, m, 0, 0, resolved_writer(m, &wr))) return -1;
+    if (schema_write(f, &scene_schema, m, 0, 0, resolved_writer(&rc, &wr))) return -1;
     return ferror(f) ? -1 : 0;
 }
+
+int scene_write_resolved(const ElbowModel *m, FILE *f) { return scene_write_resolved_in(m, NULL, f); }

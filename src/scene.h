@@ -17,6 +17,12 @@ int scene_from_tree(SNode *root, const char *scene_path, ElbowModel *m, ElbowErr
 /* writes the fully resolved model (every key, defaults filled in) as a scene file that
  * scene_load() reads back to the same model */
 int scene_write_resolved(const ElbowModel *m, FILE *f);
+/* the same with every body's mesh named mesh_dir/<scene_resolved_mesh_name> (relative to the
+ * written file, which run folders keep next to their copies of the meshes: the folder can be
+ * moved and shared); mesh_dir NULL = the meshes' real paths, as scene_write_resolved */
+int scene_write_resolved_in(const ElbowModel *m, const char *mesh_dir, FILE *f);
+/* the file name of body b's mesh copy in a run folder: <body name><the mesh's extension> */
+void scene_resolved_mesh_name(const BodyDef *b, char *out, size_t cap);
 /* the scene reference (every key: unit, default, range, help): markdown table or plain text */
 void scene_print_reference(FILE *f, int markdown);
 

@@ -163,8 +163,9 @@ if [ "$rc" = 7 ] && [ "$(cat "$root/victim3")" = "victim three" ] && [[ "$err" =
   ok "frames: a symlink planted at a frame's name is not followed: exit 7, fr.failed"
 else bad "frame symlink: rc $rc, victim3 '$(cat "$root/victim3")': $err"; fi
 
-# --- 3. a full disk stops the run at once (needs root for a small tmpfs) ---------------
-if [ "$(id -u)" = 0 ] && mkdir -p "$root/small" && mount -t tmpfs -o size=200k tmpfs "$root/small" 2>/dev/null; then
+# --- 3. a full disk stops the run at once (needs root for a small tmpfs; 1200k: a run folder
+#     carries copies of its meshes, 600 kB for the shipped ones, then the CSV fills the rest) ---
+if [ "$(id -u)" = 0 ] && mkdir -p "$root/small" && mount -t tmpfs -o size=1200k tmpfs "$root/small" 2>/dev/null; then
   mnt="$root/small"
   err=$("$elbowsim" run $S --quiet --allow-large --set "output.root=$mnt" --set output.name=full --set experiment.duration=30 \
         --set output.record_every=1 2>&1); rc=$?
