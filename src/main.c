@@ -484,7 +484,7 @@ static int real_main(int argc, char **argv) {
      * yet); from the first output on it ends the run as <name>.interrupted */
     elbow_interrupt_set_loading(1);
     run_install_signal_handlers();
-    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report};
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report, NULL, 0};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
     if (rc) {

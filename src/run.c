@@ -71,10 +71,62 @@ int run_check_sweep(const char *scene, const char *const *overrides, int noverri
     return rc;
 }
 
-static void progress(const SimState *s, double duration, double t0) {
+/* Progress of a run on stderr. On a terminal one line redrawn every 0.5 s; off a terminal (a
+ * batch job, CI, a log file) a plain line every RUN_PROGRESS_INTERVAL_S of wall time (the
+ * environment variable ELBOW_PROGRESS_INTERVAL_S sets another, on a terminal too), the first
+ * once the run has lasted that long. Simulated time, percentage, wall time, ETA, frames written, bytes on disk. */
+#define RUN_PROGRESS_INTERVAL_S 10.0
+
+typedef struct {
+    int on;              /* progress shown at all (not --quiet, or a sweep's run) */
+    int tty;             /* stderr is a terminal */
+    double interval;     /* [s] wall time between lines */
+    double next;         /* [s] run_now_seconds() of the next line */
+    const char *label;   /* "run 2 of 4" or NULL */
+    double frame_bytes;  /* PNG bytes written so far */
+    int drawn;           /* a terminal line is on screen */
+} Progress;
+
+static double progress_interval(void) {
+    const char *e = getenv("ELBOW_PROGRESS_INTERVAL_S");
+    char *end;
+    double v = e ? strtod(e, &end) : RUN_PROGRESS_INTERVAL_S;
+    return e && *end == '\0' && v >= 0.0 && v < 1e9 ? v : RUN_PROGRESS_INTERVAL_S;
+}
+
+static void progress(Progress *p, const SimState *s, double duration, double t0, long frames, long nframes,
+                     double csv_bytes) {
     double wall = run_now_seconds() - t0;
-    fprintf(stderr, "\r  t = %7.2f / %.2f s  (%3.0f%%, %.1f s wall)", s->time, duration,
-            100.0 * s->time / duration, wall);
+    char eta[32] = "?";
+    if (s->time > 0) snprintf(eta, sizeof eta, "%.1f s", wall * (duration - s->time) / s->time);
+    char fr[64] = "";
+    if (nframes > 0) snprintf(fr, sizeof fr, ", %ld of %ld frames", frames, nframes);
+    double mb = (csv_bytes + p->frame_bytes) / 1e6;
+    char lab[80] = "";
+    if (p->label) snprintf(lab, sizeof lab, "[%s] ", p->label);
+    if (p->tty) {
+        fprintf(stderr, "\r  %st = %7.2f / %.2f s  (%3.0f%%, %.1f s wall, ETA %s%s, %.3g MB on disk)  ", lab, s->time,
+                duration, 100.0 * s->time / duration, wall, eta, fr, mb);
+        p->drawn = 1;
+    } else {
+        fprintf(stderr, "elbowsim: progress: %st = %.2f / %.2f s (%.0f%%), %.1f s wall, ETA %s%s, %.3g MB on disk\n", lab,
+                s->time, duration, 100.0 * s->time / duration, wall, eta, fr, mb);
+    }
+    fflush(stderr);
+}
+
+/* a step of the run after the loop (plotting, the video): a plain line before and after */
+static double stage_begin(const Progress *p, const char *what) {
+    if (!p->on) return 0.0;
+    fprintf(stderr, "elbowsim: %s%s%s ...\n", p->label ? p->label : "", p->label ? ": " : "", what);
+    fflush(stderr);
+    return run_now_seconds();
+}
+
+static void stage_end(const Progress *p, const char *what, double started) {
+    if (!p->on) return;
+    fprintf(stderr, "elbowsim: %s%s%s done in %.1f s\n", p->label ? p->label : "", p->label ? ": " : "", what,
+            run_now_seconds() - started);
     fflush(stderr);
 }
 
@@ -180,6 +232,9 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
     for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) fprintf(csv, ",%s_tension_N", m->muscles[i].name);
     fputc('\n', csv);
     int rc = 0, done = 0;
+    /* the runs' video warnings, printed once the sweep folder is in place (naming it) */
+    char (*warnings)[sizeof res->video_warning] = calloc((size_t)sw->nvalues, sizeof *warnings);
+    if (!warnings) rc = elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     for (int v = 0; v < sw->nvalues && !rc; v++) {
         const char *ov[260];
         int n = 0;
@@ -206,9 +261,17 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
         sub.overrides = ov;
         sub.noverrides = n;
         sub.quiet = 1;
+        sub.defer_warnings = 1;
+        char label[64];
+        snprintf(label, sizeof label, "run %d of %d", v + 1, sw->nvalues);
+        sub.progress_label = opt->quiet ? NULL : label;
         RunResult r;
-        if (!opt->quiet) printf("elbowsim: sweep %s = %s ...\n", sw->key, sw->values[v]);
+        if (!opt->quiet) {
+            printf("elbowsim: sweep run %d of %d: %s = %s ...\n", v + 1, sw->nvalues, sw->key, sw->values[v]);
+            fflush(stdout);
+        }
         rc = run_scene(&sub, &r, err);
+        snprintf(warnings[v], sizeof warnings[v], "%s", r.video_warning);
         if (!rc && run_interrupted()) rc = elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "sweep interrupted by signal after %d of %d runs", v + 1, sw->nvalues);
         if (rc) break;
         fprintf(csv, "%s,%.6f,%.6f,%.6f,%.6g", sw->values[v], RAD2DEG(r.final_flexion), RAD2DEG(r.final_elevation),
@@ -244,6 +307,12 @@ static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res,
     int prc = output_folder_place(&fold, status, opt->force, err);
     snprintf(res->out_dir, sizeof res->out_dir, "%s", fold.done_dir);
     output_folder_retarget(&fold, err->msg, sizeof err->msg); /* a run's message names the placed folder */
+    for (int v = 0; warnings && v < sw->nvalues; v++)
+        if (warnings[v][0]) {
+            output_folder_retarget(&fold, warnings[v], sizeof warnings[v]);
+            if (!opt->quiet) fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", warnings[v]);
+        }
+    free(warnings);
     if (rc) return rc;
     if (prc) return prc;
     if (!opt->quiet) printf("elbowsim: sweep of %d runs done; outputs: %s/ (sweep.csv, sweep_*.png, one folder per value)\n",
@@ -330,8 +399,13 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     const ExperimentDef *x = &m->experiment;
     long nsteps = (long)llround(x->duration / x->timestep);
     int every = m->output.record_every;
-    int show_progress = !opt->quiet && isatty(STDERR_FILENO);
-    double t0 = run_now_seconds(), next_progress = t0 + 0.5;
+    Progress pg = {0};
+    pg.on = !opt->quiet || opt->progress_label;
+    pg.tty = isatty(STDERR_FILENO);
+    pg.interval = pg.tty && !getenv("ELBOW_PROGRESS_INTERVAL_S") ? 0.5 : progress_interval();
+    pg.label = opt->progress_label;
+    double t0 = run_now_seconds();
+    pg.next = t0 + pg.interval;
     double next_sync = 1.0; /* [s] simulated: the CSV is flushed and checked every simulated second */
     RunStatus status = RUN_COMPLETE;
     char message[600] = "";
@@ -343,6 +417,8 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             snprintf(path, sizeof path, "%s/frame_%06ld.png", frames_dir, frame + 1);
             if (render_draw(rd, m, s, err) || render_write_png(rd, path, err)) break;
             frame++;
+            struct stat st;
+            if (pg.on && stat(path, &st) == 0) pg.frame_bytes += (double)st.st_size;
             if (run_interrupted()) break;
         }
         if (err->code) {
@@ -369,11 +445,11 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             if (output_sync(&out, err)) write_failed = 1;
             next_sync = floor(s->time) + 1.0;
         }
-        if (show_progress && (k & 1023) == 0) {
+        if (pg.on && ((k & 1023) == 0 || frame < nframes)) {
             double now = run_now_seconds();
-            if (now >= next_progress) {
-                progress(s, x->duration, t0);
-                next_progress = now + 0.5;
+            if (now >= pg.next) {
+                progress(&pg, s, x->duration, t0, frame, nframes, out.csv ? (double)ftello(out.csv) : 0.0);
+                pg.next = now + pg.interval;
             }
         }
     }
@@ -384,7 +460,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         status = RUN_FAILED;
         snprintf(message, sizeof message, "%.590s", err->msg);
     }
-    if (show_progress) fprintf(stderr, "\r%70s\r", "");
+    if (pg.drawn) fprintf(stderr, "\r%110s\r", "");
     res->wall_seconds = run_now_seconds() - t0;
     res->frames = frame;
     render_destroy(rd);
@@ -399,7 +475,9 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
                         "the run has no figures\n");
     if (opt->write_output && opt->plots && plot_available() && !write_failed && err->code != ELBOW_EXIT_OUTPUT) {
         ElbowError perr = {0, ""};
+        double started = stage_begin(&pg, "plotting the figures");
         int prc = plot_run(out.folder.tmp_dir, &perr);
+        if (!prc) stage_end(&pg, "plotting the figures", started);
         if (prc == ELBOW_EXIT_INTERRUPTED) {
             status = RUN_INTERRUPTED;
             snprintf(message, sizeof message, "interrupted by signal while plotting");
@@ -415,7 +493,11 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         ElbowError verr = {0, ""};
         char mp4[ELBOW_PATH_MAX + 240];
         snprintf(mp4, sizeof mp4, "%s/frames.mp4", out.folder.tmp_dir);
+        char what[96];
+        snprintf(what, sizeof what, "assembling frames.mp4 from %ld frames with ffmpeg", frame);
+        double started = stage_begin(&pg, what);
         int vrc = render_assemble_video(frames_dir, m->render.fps, mp4, &verr);
+        if (!vrc) stage_end(&pg, what, started);
         if (vrc == ELBOW_EXIT_INTERRUPTED) {
             status = RUN_INTERRUPTED;
             snprintf(message, sizeof message, "interrupted by signal while assembling the video");
@@ -444,7 +526,8 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
         output_folder_retarget(&out.folder, message, sizeof message);
         output_folder_retarget(&out.folder, video_warning, sizeof video_warning);
     }
-    if (video_warning[0]) fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", video_warning);
+    if (video_warning[0] && opt->defer_warnings) snprintf(res->video_warning, sizeof res->video_warning, "%s", video_warning);
+    else if (video_warning[0]) fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", video_warning);
     /* the report page of a placed folder (derived from its files: a failure is a warning) */
     if (opt->write_output && opt->report && res->out_dir[0] && output_is_run_folder(res->out_dir, NULL, 0)) {
         ElbowError rerr = {0, ""};

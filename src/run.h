@@ -19,6 +19,11 @@ typedef struct {
     int plots;                    /* 1 = PNG figures of the run next to its CSV */
     int allow_large;              /* 1 = run even if the estimated output exceeds the free space */
     int report;                   /* 1 = report.html in the run folder once it is placed */
+    /* set by a sweep for its runs (which are quiet): shown in their progress lines, e.g.
+     * "run 2 of 4", so that a sweep shows progress unless it is quiet itself; NULL otherwise */
+    const char *progress_label;
+    int defer_warnings;           /* 1 = leave the video warning in RunResult (a sweep prints it
+                                     once its folder, and so the run's, is in place) */
 } RunOptions;
 
 #define RUN_MAX_REPORTED_MUSCLES 64
@@ -36,6 +41,7 @@ typedef struct {
     double max_residual;          /* [m] worst of eqs. 3-5 over the run */
     double max_axial;             /* [rad] worst |eq. 6| over the run */
     long frames;                  /* PNG frames written */
+    char video_warning[2048];     /* with defer_warnings: why there is no video ("" if none) */
 } RunResult;
 
 /* runs a scene end to end; returns 0 or an ELBOW_EXIT_* code with err filled */

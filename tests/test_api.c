@@ -245,7 +245,7 @@ static int matches_csv(const char *scene, const char *duration) {
     snprintf(set_root, sizeof set_root, "output.root=%s", root);
     snprintf(set_dur, sizeof set_dur, "experiment.duration=%s", duration);
     const char *ov[] = {set_dur, "sweep=null", "output.record_every=1", "output.name=api", set_root};
-    RunOptions opt = {scene, ov, 5, 0, 1, 1, 0, 0, 0, 0, 0};
+    RunOptions opt = {scene, ov, 5, 0, 1, 1, 0, 0, 0, 0, 0, NULL, 0};
     RunResult res;
     ElbowError err = {0, ""};
     ENSURE(run_scene(&opt, &res, &err) == 0);
@@ -582,7 +582,7 @@ static int test_record_matches_run_csv(void) {
     char set_root[64];
     snprintf(set_root, sizeof set_root, "output.root=%s", root);
     const char *ov[] = {"experiment.duration=0.5", "sweep=null", "output.record_every=7", "output.name=rec", set_root};
-    RunOptions opt = {"scenes/loads.yaml", ov, 5, 0, 1, 1, 0, 0, 0, 0, 0};
+    RunOptions opt = {"scenes/loads.yaml", ov, 5, 0, 1, 1, 0, 0, 0, 0, 0, NULL, 0};
     RunResult res;
     ElbowError err = {0, ""};
     ENSURE(run_scene(&opt, &res, &err) == 0);
