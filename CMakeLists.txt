@@ -241,7 +241,6 @@ if(ELBOW_BUILD_TESTS)
     # report.html in headless chromium (a test dependency: fails, never skips, without it)
     # every shell example of the README, in order, in an overlay scratch copy of the tree
     add_test(NAME test_readme_examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_readme_examples.sh)
-    set_tests_properties(test_readme_examples PROPERTIES RUN_SERIAL TRUE)
     # progress lines (ETA, frames, bytes; off a terminal every ELBOW_PROGRESS_INTERVAL_S), sweeps, --quiet
     add_test(NAME test_progress COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_progress.sh $<TARGET_FILE:elbowsim>)
     add_test(NAME test_report COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh $<TARGET_FILE:elbowsim>)

@@ -487,6 +487,11 @@ static int real_main(int argc, char **argv) {
     RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report, NULL, 0};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
+    /* the report page of the placed folder (derived from its files: a failure is a warning) */
+    if (!rc && report && res.out_dir[0]) {
+        ElbowError rerr = {0, ""};
+        if (report_write(res.out_dir, 1, &rerr) && !quiet) fprintf(stderr, "elbowsim: warning: no report.html: %s\n", rerr.msg);
+    }
     if (rc) {
         fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         if (res.out_dir[0]) fprintf(stderr, "elbowsim: partial output kept in %s/ (metadata.yaml says why)\n", res.out_dir);

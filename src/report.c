@@ -257,9 +257,9 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
                 html_text(f, m->warnings[i]);
                 fputs("</li>\n", f);
             }
-        else {
+        else if (scene) {
             fputs("<li>the model could not be loaded from scene.resolved.yaml: ", f);
-            html_text(f, scene ? merr.msg : "the file is missing");
+            html_text(f, merr.msg);
             fputs("</li>\n", f);
             nw++;
         }
@@ -292,7 +292,8 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
         fputs("<h2>Metadata (metadata.yaml)</h2>\n<pre>", f);
         html_text(f, meta ? meta : "(missing)");
         fputs("</pre>\n<h2>Resolved scene (scene.resolved.yaml)</h2>\n<pre>", f);
-        html_text(f, scene ? scene : "(missing)");
+        /* a sweep folder has none: each of its runs has its own */
+        html_text(f, scene ? scene : "(none here: a sweep's runs each have theirs, in their own folders)");
         fprintf(f, "</pre>\n<script>\n%s</script>\n</body></html>\n", report_js);
         rc = output_fclose_checked(f, tmp, err);
         snprintf(path, sizeof path, "%s/report.html", dir);

@@ -18,7 +18,6 @@
 #include "path.h"
 #include "plot.h"
 #include "render.h"
-#include "report.h"
 #include "scene.h"
 #include "vec3.h"
 
@@ -528,12 +527,6 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     }
     if (video_warning[0] && opt->defer_warnings) snprintf(res->video_warning, sizeof res->video_warning, "%s", video_warning);
     else if (video_warning[0]) fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", video_warning);
-    /* the report page of a placed folder (derived from its files: a failure is a warning) */
-    if (opt->write_output && opt->report && res->out_dir[0] && output_is_run_folder(res->out_dir, NULL, 0)) {
-        ElbowError rerr = {0, ""};
-        if (report_write(res->out_dir, 1, &rerr) && !opt->quiet)
-            fprintf(stderr, "elbowsim: warning: no report.html: %s\n", rerr.msg);
-    }
     if (err->code == 0) {
         if (status == RUN_FAILED) elbow_fail(err, ELBOW_EXIT_SIM_FAULT, "simulation failed: %s", message);
         else if (status == RUN_INTERRUPTED) elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "%s", message);
@@ -548,6 +541,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             printf("  outputs: %s/ (timeseries.csv%s, scene.resolved.yaml, metadata.yaml%s%s%s)\n", res->out_dir,
                    m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_STO) ? ", timeseries.sto" : "",
                    opt->plots ? ", *.png plots" : "", frame ? ", frames/" : "", opt->report ? ", report.html" : "");
+        fflush(stdout);
         if (frame) printf("  frames: %ld PNG files in %s/frames/\n", frame, res->out_dir);
     }
     return run_model_end(m, s, err->code);

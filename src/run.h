@@ -18,7 +18,8 @@ typedef struct {
     int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
     int plots;                    /* 1 = PNG figures of the run next to its CSV */
     int allow_large;              /* 1 = run even if the estimated output exceeds the free space */
-    int report;                   /* 1 = report.html in the run folder once it is placed */
+    int report;                   /* 1 = the caller makes report.html (report.h) in the placed
+                                     folder: named in the summary (run.c cannot: report.c uses it) */
     /* set by a sweep for its runs (which are quiet): shown in their progress lines, e.g.
      * "run 2 of 4", so that a sweep shows progress unless it is quiet itself; NULL otherwise */
     const char *progress_label;
