@@ -22,23 +22,32 @@ for c in run check moment-arms inverse-dynamics static-opt plot report schema; d
 done
 # every option string the command-line source spells
 opts=$(grep -o '"--*[a-z][a-z-]*' "$src/src/main.c" | tr -d '"' | grep -E '^--?[a-z]' | sort -u)
+# probe every (command, option) pair, four at a time: "cmd opt accepted|refused"
+for c in $cmds; do for o in $opts; do
+  case "$o" in --help|-h|--version) ;; *) echo "$c $o" ;; esac
+done; done > "$scratch/pairs"
+probe() { # the option with a value that is no file: a parser that takes it fails later, differently
+  if timeout 60 "$elbowsim" "$1" "$2" no_such_value no_such_file.yaml 2>&1 </dev/null >/dev/null | grep -q "unknown option"
+  then echo "$1 $2 refused"; else echo "$1 $2 accepted"; fi
+}
+export -f probe; export elbowsim
+xargs -P 4 -L 1 bash -c 'probe "$0" "$1"' < "$scratch/pairs" > "$scratch/verdicts"
+[ "$(wc -l < "$scratch/verdicts")" = "$(wc -l < "$scratch/pairs")" ] || bad "not every probe answered"
 for c in $cmds; do
   help=$("$elbowsim" "$c" --help 2>"$scratch/err"); rc=$?
   [ $rc -eq 0 ] && [ -n "$help" ] && [ ! -s "$scratch/err" ] || { bad "$c --help: exit $rc, stderr: $(head -c 200 "$scratch/err")"; continue; }
   echo "$help" | grep -q "^usage: elbowsim $c" || bad "$c --help is not $c's own help"
   "$elbowsim" help "$c" | cmp -s - <(echo "$help") || bad "elbowsim help $c differs from $c --help"
   accepted=0
-  for o in $opts; do
-    [ "$o" = --help ] || [ "$o" = -h ] || [ "$o" = --version ] && continue
-    # the option with a value that is no file: a parser that takes it fails later, differently
-    err=$(timeout 60 "$elbowsim" "$c" "$o" no_such_value no_such_file.yaml 2>&1 </dev/null >/dev/null)
-    if echo "$err" | grep -q "unknown option"; then
+  while read -r cc o verdict; do
+    [ "$cc" = "$c" ] || continue
+    if [ "$verdict" = refused ]; then
       echo "$help" | grep -qE -- "(^|[ ,])$o([ ,]|$)" && bad "$c: its help lists $o but the parser refuses it"
     else
       accepted=$((accepted + 1))
       echo "$help" | grep -qE -- "(^|[ ,])$o([ ,]|$)" || bad "$c accepts $o but its help does not mention it"
     fi
-  done
+  done < "$scratch/verdicts"
   ok "$c --help: exit 0, names all $accepted options its parser accepts"
 done
 run_help=$("$elbowsim" run --help)
