@@ -148,6 +148,7 @@ elbow_layer(elbow_app
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
   src/paper.c       # paper-report: the paper's section VI experiments against its statements
   src/register.c    # elbowsim register: a template model mapped onto the user's bones by landmark fits
+  src/report.c      # the run report page: report.html of a run folder
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
 
@@ -283,6 +284,20 @@ if(ELBOW_BUILD_TESTS)
   add_test(NAME test_golden_change_detector COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_golden.sh $<TARGET_FILE:elbowsim>)
   elbow_add_test(test_nofollow)
   add_test(NAME test_bad_input COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_bad_input.sh $<TARGET_FILE:elbowsim>)
+  # every subcommand's --help names every option its parser accepts (issue 17)
+  add_test(NAME test_help COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_help.sh $<TARGET_FILE:elbowsim> ${CMAKE_SOURCE_DIR})
+  # OpenSim Storage out (--format sto), parsed by a reader of the documented format; .sto/.mot motions in
+  add_test(NAME test_sto COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sto.sh $<TARGET_FILE:elbowsim>)
+  # a run folder moved elsewhere (its project deleted) re-runs from its resolved scene bit for bit
+  add_test(NAME test_portable_run COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_portable_run.sh $<TARGET_FILE:elbowsim>)
+  if(ELBOW_WITH_RENDER AND ELBOW_WITH_PLOT)
+    # report.html in headless chromium (a test dependency: fails, never skips, without it)
+    # every shell example of the README, in order, in an overlay scratch copy of the tree
+    add_test(NAME test_readme_examples COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_readme_examples.sh)
+    # progress lines (ETA, frames, bytes; off a terminal every ELBOW_PROGRESS_INTERVAL_S), sweeps, --quiet
+    add_test(NAME test_progress COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_progress.sh $<TARGET_FILE:elbowsim>)
+    add_test(NAME test_report COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_report.sh $<TARGET_FILE:elbowsim>)
+  endif()
   # install into a temporary prefix, build examples/hold_pose.c against it with pkg-config,
   # run it: it must hold 90 deg against a 2 kg load step. Not on a sanitizer build: a plain
   # `cc` program cannot load a library built with -fsanitize (the runtime must come first).

@@ -12,50 +12,206 @@
 #include "paper.h"
 #include "plot.h"
 #include "register.h"
+#include "report.h"
 #include "run.h"
 #include "scene.h"
 #include "study.h"
 
 #define MAX_OVERRIDES 256
 
+/* every subcommand's options: what its --help lists and the only options its parser accepts */
+typedef struct {
+    const char *name;  /* "--set" */
+    const char *alt;   /* a short spelling ("-q") or NULL */
+    const char *arg;   /* its value ("KEY=VALUE") or NULL for a flag */
+    const char *help;  /* one line */
+} CliOption;
+
+typedef struct {
+    const char *name;       /* "run" */
+    const char *synopsis;   /* after "elbowsim <name> " */
+    const char *summary;    /* one line for elbowsim --help */
+    const char *what;       /* one paragraph */
+    const CliOption *opts;
+    int nopts;
+} CliCommand;
+
+#define OPT_SET {"--set", NULL, "KEY=VALUE", "override one scene value, e.g. --set experiment.duration=2 or --set 'experiment.gravity=[0, 0, -9.81]' (repeatable)"}
+#define OPT_QUIET {"--quiet", "-q", NULL, "no progress, no summary, no warnings on the terminal (errors still go to stderr)"}
+#define OPT_FORCE {"--force", NULL, NULL, "replace an existing run folder of the same name (only a folder elbowsim made)"}
+#define OPT_NOPLOTS {"--no-plots", NULL, NULL, "skip the PNG figures (made by default next to the results)"}
+#define OPT_HELP {"--help", "-h", NULL, "this help"}
+#define N_OPTS(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+static const CliOption run_opts[] = {
+    OPT_SET,
+    OPT_FORCE,
+    OPT_QUIET,
+    {"--frames", NULL, NULL, "render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)"},
+    {"--video", NULL, NULL, "also assemble frames.mp4 with ffmpeg, if installed (implies --frames)"},
+    OPT_NOPLOTS,
+    {"--format", NULL, "LIST", "time-series files, a comma list of csv, hdf5, sto (overrides output.format; figures need csv)"},
+    {"--no-report", NULL, NULL, "skip report.html (made by default in the run folder)"},
+    {"--allow-large", NULL, NULL, "run even if the estimated output is larger than the free disk space"},
+    OPT_HELP,
+};
+static const CliOption check_opts[] = {OPT_SET, OPT_QUIET, OPT_HELP};
+static const CliOption moment_arm_opts[] = {
+    {"--coordinate", NULL, "flexion|pronation", "the coordinate swept over its range (default flexion; the other held at its initial value)"},
+    {"--step", NULL, "DEG", "step of the sweep in degrees, in (0.01, 90] (default 10)"},
+    {"--units", NULL, "cm|m", "unit of the moment arms (default m; the README's tables are in cm)"},
+    OPT_SET,
+    OPT_HELP,
+};
+static const CliOption invdyn_opts[] = {
+    {"--motion", NULL, "FILE", "the motion: .mot or .sto (OpenSim, inDegrees honoured) or .csv with time_s, flexion_deg[, pronation_deg]"},
+    {"--cutoff", NULL, "HZ", "low-pass cut-off of the motion in Hz (default 6, zero-lag 4th-order Butterworth; 0 = none)"},
+    {"--passive", NULL, NULL, "include the passive muscle forces and the joint damping"},
+    OPT_SET, OPT_FORCE, OPT_QUIET, OPT_NOPLOTS, OPT_HELP,
+};
+static const CliOption staticopt_opts[] = {
+    {"--motion", NULL, "FILE", "the motion: .mot or .sto (OpenSim, inDegrees honoured) or .csv with time_s, flexion_deg[, pronation_deg]"},
+    {"--pose", NULL, "flexion=DEG,pronation=DEG", "one pose instead of a motion"},
+    {"--exponent", NULL, "P", "minimise sum a^P, P in [1, 10] (default 2)"},
+    {"--cutoff", NULL, "HZ", "low-pass cut-off of the motion in Hz (default 6; 0 = none)"},
+    OPT_SET, OPT_FORCE, OPT_QUIET, OPT_NOPLOTS, OPT_HELP,
+};
+static const CliOption lengths_opts[] = {
+    {"--pose", NULL, "flexion=DEG|FROM:TO:STEP,pronation=DEG|FROM:TO:STEP", "the poses (default: the scene's initial pose)"},
+    OPT_SET,
+    OPT_HELP,
+};
+static const CliOption register_opts[] = {
+    {"--bones", NULL, "BONES.yaml", "your bones: meshes and landmarks (inline, .mrk.json or .fcsv from 3D Slicer)"},
+    {"--output", "-o", "OUT.yaml", "the scene to write (refused if it exists, unless --force)"},
+    {"--fit", NULL, "similarity|affine|tps", "the per-bone landmark fit (default similarity)"},
+    {"--max-residual", NULL, "MM", "warn about landmarks fitted worse than this, in mm (default 5)"},
+    {"--force", NULL, NULL, "replace an existing OUT.yaml"},
+    OPT_HELP,
+};
+static const CliOption paper_report_opts[] = {
+    {"--markdown", NULL, NULL, "the README's results table instead of text"},
+    {"--scenes", NULL, "DIR", "the folder holding biceps_impulse.yaml, pronation.yaml, combined.yaml and paper_geometry/ (default scenes)"},
+    OPT_HELP,
+};
+static const CliOption plot_opts[] = {OPT_QUIET, OPT_HELP};
+static const CliOption report_opts[] = {OPT_QUIET, OPT_HELP};
+static const CliOption schema_opts[] = {{"--markdown", NULL, NULL, "a markdown table (the README's scene reference) instead of text"}, OPT_HELP};
+
+static const CliCommand commands[] = {
+    {"run", "<scene.yaml> [options]", "simulate a scene: time series, figures, frames, report.html",
+     "Simulate the scene. Outputs go to <output.root>/<output.name>/ (written to a temporary folder, renamed at the end):\n"
+     "timeseries.csv (and timeseries.sto with --format sto), scene.resolved.yaml, metadata.yaml, figures, report.html.\n"
+     "A scene with sweep: runs once per value. On a terminal it shows progress; off a terminal a line every 10 s\n"
+     "once the run has lasted that long.",
+     run_opts, N_OPTS(run_opts)},
+    {"check", "<scene.yaml> [options]", "validate a scene and its meshes without simulating; the model report",
+     "Validate the scene and its meshes (every sweep value too) without simulating, and print the model report:\n"
+     "each body's mass, COM, principal inertia, volume, bounding box and unit guess, with their sources.",
+     check_opts, N_OPTS(check_opts)},
+    {"lengths", "<scene.yaml> [--pose ...] [options]", "each muscle's path, fibre and tendon lengths at poses, as CSV",
+     "Print each muscle's path, fibre and tendon lengths at the poses (default: the initial pose), as CSV.", lengths_opts,
+     N_OPTS(lengths_opts)},
+    {"register", "<template.yaml> --bones BONES.yaml -o OUT.yaml [options]", "map a template model onto your bones by landmarks",
+     "Map the template's muscles, wraps and joint centres onto your bones by a landmark fit per bone (default\n"
+     "similarity); writes OUT.yaml and prints each landmark's residual.",
+     register_opts, N_OPTS(register_opts)},
+    {"paper-report", "[--markdown] [--scenes DIR]", "the paper's section VI criteria: the paper, ours, agrees or deviates",
+     "Run the paper's section VI experiments for the anatomical and the paper geometry and list, per criterion,\n"
+     "the paper's statement, our value, and whether it agrees or deviates.",
+     paper_report_opts, N_OPTS(paper_report_opts)},
+    {"moment-arms", "<scene.yaml> [options]", "every muscle's moment arm over one coordinate, as CSV",
+     "Print every muscle's moment arm (-dL/dq, exact) over the range of one coordinate, as CSV.", moment_arm_opts,
+     N_OPTS(moment_arm_opts)},
+    {"inverse-dynamics", "<scene.yaml> --motion FILE [options]", "net joint moments and reactions of a motion",
+     "Net flexion/pronation moments a motion needs, and the joint reactions (inverse_dynamics.csv and .sto).",
+     invdyn_opts, N_OPTS(invdyn_opts)},
+    {"static-opt", "<scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [options]", "muscle activations for the moments of a motion or a pose",
+     "Muscle activations minimising sum a^P for the moments of a motion; without --motion or --pose: the scene's\n"
+     "initial pose (a sweep: one case per value).",
+     staticopt_opts, N_OPTS(staticopt_opts)},
+    {"plot", "<run-folder>", "remake a run's figures from its CSV", "Remake the figures of a run (or a sweep) from its timeseries.csv (sweep.csv).", plot_opts,
+     N_OPTS(plot_opts)},
+    {"report", "<run-folder>", "write a run folder's report.html",
+     "Write <run-folder>/report.html: one self-contained page (nothing fetched from the network) with the figures,\n"
+     "a frame scrubber when frames exist, the model report (masses, muscles, moment arms), the warnings, the\n"
+     "resolved scene and the metadata.",
+     report_opts, N_OPTS(report_opts)},
+    {"schema", "[--markdown]", "every scene key: unit, default, range, meaning", "Every scene key: unit, default, range, meaning.", schema_opts, N_OPTS(schema_opts)},
+};
+#define NCOMMANDS N_OPTS(commands)
+
+static const char exit_codes[] = "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
+                                 "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n";
+
+static const CliCommand *find_command(const char *name) {
+    for (int i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(commands[i].name, name)) return &commands[i];
+    return NULL;
+}
+
+/* the option a names ("--set" also as "--set=VALUE"), NULL if the command has none such */
+static const CliOption *find_option(const CliCommand *c, const char *a, int *inline_value) {
+    *inline_value = 0;
+    for (int i = 0; i < c->nopts; i++) {
+        const CliOption *o = &c->opts[i];
+        size_t n = strlen(o->name);
+        if (!strcmp(a, o->name) || (o->alt && !strcmp(a, o->alt))) return o;
+        if (!strcmp(o->name, "--set") && !strncmp(a, o->name, n) && a[n] == '=') { /* --set=KEY=VALUE */
+            *inline_value = 1;
+            return o;
+        }
+    }
+    return NULL;
+}
+
+static void command_help(FILE *f, const CliCommand *c) {
+    fprintf(f, "usage: elbowsim %s %s\n\n%s\n\noptions:\n", c->name, c->synopsis, c->what);
+    for (int i = 0; i < c->nopts; i++) {
+        const CliOption *o = &c->opts[i];
+        char head[96];
+        snprintf(head, sizeof head, "%s%s%s%s%s", o->name, o->alt ? ", " : "", o->alt ? o->alt : "", o->arg ? " " : "",
+                 o->arg ? o->arg : "");
+        fprintf(f, "  %-34s %s\n", head, o->help);
+    }
+    fprintf(f, "\n%s", exit_codes);
+}
+
 static void usage(FILE *f) {
-    fprintf(f,
-            "usage: elbowsim run <scene.yaml> [--set key.path=value]... [--force] [--quiet] [--frames] [--video] [--format csv,hdf5] [--allow-large]\n"
-            "       elbowsim check <scene.yaml> [--set key.path=value]...\n"
-            "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
-            "       elbowsim lengths <scene.yaml> [--pose flexion=DEG|FROM:TO:STEP,pronation=...] [--set ...]\n"
-            "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
-            "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
-            "       elbowsim register <template.yaml> --bones BONES.yaml -o OUT.yaml [--fit similarity|affine|tps] [--max-residual MM] [--force]\n"
-            "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
-            "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
-            "       elbowsim paper-report [--markdown] [--scenes DIR]   the paper's section VI criteria: paper, ours,\n"
-            "                                      agrees/deviates, for the anatomical and the paper geometry\n"
-            "       elbowsim --version | --help\n"
-            "\n"
-            "  run     simulate the scene; outputs go to <output.root>/<output.name>/\n"
-            "  check   validate the scene and its meshes without simulating; prints the model report\n"
-            "          (each body's mass, COM, principal inertia, volume, bounding box, unit guess, sources)\n"
-            "  lengths each muscle's path, fibre and tendon lengths at the poses (default: the initial pose)\n"
-            "  --set   override one scene value, e.g. --set experiment.duration=2\n"
-            "          --set 'experiment.gravity=[0, 0, -9.81]'\n"
-            "  --force replace an existing run folder of the same name\n"
-            "  --frames render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)\n"
-            "  --video also assemble frames.mp4 with ffmpeg, if installed\n"
-            "  --no-plots skip the PNG figures (made by default next to timeseries.csv)\n"
-            "  --allow-large run even if the estimated output is larger than the free disk space\n"
-            "  --format csv,hdf5 the time-series files (output.format): timeseries.csv, timeseries.h5\n"
-            "  inverse-dynamics  net flexion/pronation moments of a motion (and the joint reactions)\n"
-            "  static-opt        muscle activations minimising sum a^P (default 2) for those moments;\n"
-            "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
-            "  --cutoff  low-pass cut-off of the motion [Hz], default 6 (zero-lag 4th-order Butterworth); 0 = none\n"
-            "  --passive inverse dynamics: include the passive muscle forces and the joint damping\n"
-            "  register  map the template's muscles, wraps and joint centres onto your bones by a landmark\n"
-            "            fit per bone (default similarity); writes OUT.yaml (--force replaces it) and prints\n"
-            "            each landmark's residual, warning above --max-residual (default 5 mm)\n"
-            "\n"
-            "exit codes: 0 ok, 2 usage, 3 scene error, 4 mesh error, 5 impossible joint geometry,\n"
-            "            6 simulation fault, 7 output folder error, 8 render error, 130 interrupted\n");
+    fputs("usage: elbowsim <command> [arguments]   (elbowsim <command> --help lists a command's options)\n\n", f);
+    for (int i = 0; i < NCOMMANDS; i++) {
+        fprintf(f, "  %-17s %s\n", commands[i].name, commands[i].summary);
+    }
+    fputs("  --version         the version\n  --help            this list\n\n", f);
+    fputs(exit_codes, f);
+}
+
+/* every argument of argv[2..] that looks like an option must be one of the command's; --help
+ * anywhere prints its help. Returns -1 to go on, else the exit code. */
+static int check_options(const CliCommand *c, int argc, char **argv) {
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (a[0] != '-' || !a[1]) continue;
+        int inline_value;
+        const CliOption *o = find_option(c, a, &inline_value);
+        if (!o) {
+            fprintf(stderr, "elbowsim %s: unknown option '%s'\n", c->name, a);
+            command_help(stderr, c);
+            return ELBOW_EXIT_USAGE;
+        }
+        if (!strcmp(o->name, "--help")) {
+            command_help(stdout, c);
+            return 0;
+        }
+        if (o->arg && !inline_value) {
+            if (i + 1 >= argc) {
+                fprintf(stderr, "elbowsim %s: %s needs a value (%s)\n", c->name, o->name, o->arg);
+                return ELBOW_EXIT_USAGE;
+            }
+            i++; /* its value, whatever it looks like */
+        }
+    }
+    return -1;
 }
 
 /* stdout must have reached its destination: a failed write (a full disk, /dev/full, a closed
@@ -120,8 +276,6 @@ static int register_main(int argc, char **argv) {
     return rc;
 }
 
-/* --format csv,hdf5 -> "output.format=[csv, hdf5]" (the scene key it overrides); 0, or a
- * usage message and -1 */
 static int format_set_from_list(const char *list, char *out, size_t cap) {
     static const char *const names[] = {"csv", "hdf5", "sto"};
     if (!list || !list[0]) {
@@ -147,6 +301,27 @@ static int format_set_from_list(const char *list, char *out, size_t cap) {
     return 0;
 }
 
+/* report <run-folder> [--quiet] */
+static int report_main(int argc, char **argv) {
+    const char *dir = NULL;
+    int quiet = 0;
+    for (int i = 2; i < argc; i++) {
+        if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) quiet = 1;
+        else if (dir) {
+            fprintf(stderr, "elbowsim: report: one run folder at a time (got '%s' and '%s')\n", dir, argv[i]);
+            return ELBOW_EXIT_USAGE;
+        } else dir = argv[i];
+    }
+    if (!dir) {
+        fprintf(stderr, "elbowsim: usage: elbowsim report <run-folder>\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    int rc = report_write(dir, quiet, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
+
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
@@ -159,12 +334,13 @@ static int study_main(const char *cmd, int argc, char **argv) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         char *end;
-        if (!strcmp(a, "--set") && v) {
+        if ((!strcmp(a, "--set") && v) || !strncmp(a, "--set=", 6)) {
             if (o.noverrides >= MAX_OVERRIDES) {
                 fprintf(stderr, "elbowsim: at most %d --set overrides\n", MAX_OVERRIDES);
                 return ELBOW_EXIT_USAGE;
             }
-            overrides[o.noverrides++] = v, i++;
+            if (a[5] == '=') overrides[o.noverrides++] = a + 6;
+            else overrides[o.noverrides++] = v, i++;
         } else if (!strcmp(a, "--motion") && v) {
             o.motion = v, i++;
         } else if (!strcmp(a, "--pose") && v) {
@@ -199,7 +375,7 @@ static int study_main(const char *cmd, int argc, char **argv) {
             o.plots = 0;
         } else if (a[0] == '-' || o.scene) {
             fprintf(stderr, "elbowsim: %s: unexpected argument '%s'\n", cmd, a);
-            usage(stderr);
+            command_help(stderr, find_command(cmd));
             return ELBOW_EXIT_USAGE;
         } else {
             o.scene = a;
@@ -226,21 +402,24 @@ static int real_main(int argc, char **argv) {
     }
     const char *cmd = argv[1];
     if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
-        usage(stdout);
+        if (argc > 2 && find_command(argv[2])) command_help(stdout, find_command(argv[2])); /* help <command> */
+        else usage(stdout);
         return 0;
     }
     if (!strcmp(cmd, "--version")) {
         printf("elbowsim %s\n", ELBOW_VERSION);
         return 0;
     }
-    if (!strcmp(cmd, "schema")) {
-        if (argc > 3 || (argc == 3 && strcmp(argv[2], "--markdown"))) {
-            fprintf(stderr, "elbowsim: usage: elbowsim schema [--markdown]\n");
-            return ELBOW_EXIT_USAGE;
-        }
-        scene_print_reference(stdout, argc == 3);
-        return 0;
+    const CliCommand *command = find_command(cmd);
+    if (!command) {
+        fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
+        usage(stderr);
+        return ELBOW_EXIT_USAGE;
     }
+    int orc = check_options(command, argc, argv);
+    if (orc >= 0) return orc;
+    if (!strcmp(cmd, "report")) return report_main(argc, argv);
+    if (!strcmp(cmd, "register")) return register_main(argc, argv);
     if (!strcmp(cmd, "paper-report")) {
         const char *dir = "scenes";
         int markdown = 0;
@@ -248,9 +427,7 @@ static int real_main(int argc, char **argv) {
             if (!strcmp(argv[i], "--markdown")) markdown = 1;
             else if (!strcmp(argv[i], "--scenes") && i + 1 < argc) dir = argv[++i];
             else {
-                fprintf(stderr, "elbowsim: usage: elbowsim paper-report [--markdown] [--scenes DIR] (DIR holds "
-                                "biceps_impulse.yaml, pronation.yaml, combined.yaml and paper_geometry/; default "
-                                "scenes, from the repository root)\n");
+                command_help(stderr, command);
                 return ELBOW_EXIT_USAGE;
             }
         }
@@ -263,7 +440,22 @@ static int real_main(int argc, char **argv) {
         free(rep);
         return rc;
     }
+    if (!strcmp(cmd, "schema")) {
+        if (argc > 3 || (argc == 3 && strcmp(argv[2], "--markdown"))) {
+            fprintf(stderr, "elbowsim: usage: elbowsim schema [--markdown]\n");
+            return ELBOW_EXIT_USAGE;
+        }
+        scene_print_reference(stdout, argc == 3);
+        return 0;
+    }
     if (!strcmp(cmd, "plot")) {
+        int plot_quiet = 0;
+        for (int i = 2; i < argc; i++)
+            if (!strcmp(argv[i], "--quiet") || !strcmp(argv[i], "-q")) {
+                plot_quiet = 1;
+                memmove(argv + i, argv + i + 1, (size_t)(argc - i - 1) * sizeof *argv);
+                argc--, i--;
+            }
         if (argc != 3 || argv[2][0] == '-') {
             fprintf(stderr, "elbowsim: usage: elbowsim plot <run-folder>\n");
             return ELBOW_EXIT_USAGE;
@@ -297,28 +489,21 @@ static int real_main(int argc, char **argv) {
             fprintf(stderr, "elbowsim: error: %s\n", perr.msg);
             return rc;
         }
-        for (int i = 0; i < made.n; i++) printf("%s/%s\n", argv[2], made.name[i]);
+        if (!plot_quiet)
+            for (int i = 0; i < made.n; i++) printf("%s/%s\n", argv[2], made.name[i]);
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
-    if (!strcmp(cmd, "register")) return register_main(argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms") && strcmp(cmd, "lengths")) {
-        fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
-        usage(stderr);
-        return ELBOW_EXIT_USAGE;
-    }
     const char *scene = NULL;
-    const char *overrides[MAX_OVERRIDES];
+    const char *overrides[MAX_OVERRIDES + 1];
+    char format_set[512];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
+    int report = 1, units_cm = 0;
+    const char *format = NULL, *pose = NULL;
     double step_deg = 10;
-    const char *pose = NULL;
-    static char format_set[128]; /* --format a,b -> "output.format=[a, b]", applied after every --set */
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
-        if (!strcmp(a, "--format") || !strncmp(a, "--format=", 9)) {
-            const char *v = a[8] == '=' ? a + 9 : (i + 1 < argc ? argv[++i] : NULL);
-            if (format_set_from_list(v, format_set, sizeof format_set)) return ELBOW_EXIT_USAGE;
-        } else if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
+        if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) {
                 fprintf(stderr, "elbowsim: --set needs key.path=value\n");
@@ -344,8 +529,19 @@ static int real_main(int argc, char **argv) {
                 fprintf(stderr, "elbowsim: --step takes degrees in (0.01, 90]\n");
                 return ELBOW_EXIT_USAGE;
             }
-        } else if (!strcmp(a, "--pose") && i + 1 < argc && !strcmp(cmd, "lengths")) {
+        } else if (!strcmp(a, "--units") && i + 1 < argc) {
+            const char *u = argv[++i];
+            if (strcmp(u, "cm") && strcmp(u, "m")) {
+                fprintf(stderr, "elbowsim: --units takes cm or m, not '%s'\n", u);
+                return ELBOW_EXIT_USAGE;
+            }
+            units_cm = !strcmp(u, "cm");
+        } else if (!strcmp(a, "--format") && i + 1 < argc) {
+            format = argv[++i];
+        } else if (!strcmp(a, "--pose") && i + 1 < argc) {
             pose = argv[++i];
+        } else if (!strcmp(a, "--no-report")) {
+            report = 0;
         } else if (!strcmp(a, "--no-plots")) {
             plots = 0;
         } else if (!strcmp(a, "--frames")) {
@@ -369,24 +565,22 @@ static int real_main(int argc, char **argv) {
             return ELBOW_EXIT_USAGE;
         }
     }
-    if (format_set[0]) {
-        if (noverrides >= MAX_OVERRIDES) {
-            fprintf(stderr, "elbowsim: at most %d --set overrides\n", MAX_OVERRIDES);
-            return ELBOW_EXIT_USAGE;
-        }
-        overrides[noverrides++] = format_set;
-    }
     if (!scene) {
         fprintf(stderr, "elbowsim: %s needs a scene file\n", cmd);
-        usage(stderr);
+        command_help(stderr, command);
         return ELBOW_EXIT_USAGE;
+    }
+    /* --format wins over the scene and every --set: applied last */
+    if (format) {
+        if (format_set_from_list(format, format_set, sizeof format_set)) return ELBOW_EXIT_USAGE;
+        overrides[noverrides++] = format_set;
     }
     ElbowError err = {0, ""};
     if (!strcmp(cmd, "moment-arms")) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
-        if (!rc) rc = run_moment_arm_table(m, coordinate, step_deg, stdout, &err);
+        if (!rc) rc = run_moment_arm_table_units(m, coordinate, step_deg, units_cm, stdout, &err);
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         model_free(m);
         free(m);
@@ -410,7 +604,7 @@ static int real_main(int argc, char **argv) {
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
         if (!rc) rc = run_check_sweep(scene, overrides, noverrides, m, &err); /* as `run` checks them */
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
-        else {
+        else if (!quiet) {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
             printf("elbowsim: %s is valid: %d bodies, %d loads\n", scene, m->nbodies, m->nloads);
             printf("model_report:    # elbowsim check: mass properties with their sources\n");
@@ -424,9 +618,14 @@ static int real_main(int argc, char **argv) {
      * yet); from the first output on it ends the run as <name>.interrupted */
     elbow_interrupt_set_loading(1);
     run_install_signal_handlers();
-    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large};
+    RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report, NULL, 0};
     RunResult res;
     int rc = run_scene(&opt, &res, &err);
+    /* the report page of the placed folder (derived from its files: a failure is a warning) */
+    if (!rc && report && res.out_dir[0]) {
+        ElbowError rerr = {0, ""};
+        if (report_write(res.out_dir, 1, &rerr) && !quiet) fprintf(stderr, "elbowsim: warning: no report.html: %s\n", rerr.msg);
+    }
     if (rc) {
         fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         if (res.out_dir[0]) fprintf(stderr, "elbowsim: partial output kept in %s/ (metadata.yaml says why)\n", res.out_dir);

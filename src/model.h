@@ -229,6 +229,7 @@ typedef struct {
  * timeseries.h5 (HDF5) and timeseries.sto (OpenSim storage) */
 typedef enum { OUTPUT_FORMAT_CSV = 0, OUTPUT_FORMAT_HDF5, OUTPUT_FORMAT_STO, OUTPUT_FORMAT_COUNT } OutputFormatKind;
 extern const char *const output_format_names[OUTPUT_FORMAT_COUNT]; /* csv, hdf5, sto */
+#define OUTPUT_FORMAT_BIT(f) (1u << (unsigned)(f))
 
 typedef struct {
     char root[ELBOW_PATH_MAX]; /* output root folder ("out") */
@@ -236,6 +237,7 @@ typedef struct {
     int record_every;          /* write a CSV row every N steps */
     unsigned formats;          /* output.format: bit (1u << OutputFormatKind) per time-series file */
 } OutputDef;
+
 
 #define ELBOW_MAX_SWEEP 64
 

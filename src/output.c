@@ -398,7 +398,12 @@ void output_estimate(const ElbowModel *m, int frames, OutputEstimate *e) {
         e->frames = (long)fmin(nf, 9e18);
         e->frame_bytes = nf * (double)m->render.width * (double)m->render.height * 3.0 / OUTPUT_PNG_RATIO;
     }
-    e->total_bytes = e->csv_bytes + e->frame_bytes;
+    /* the copies of the meshes (output_open) */
+    for (int i = 0; i < m->nbodies; i++) {
+        struct stat st;
+        if (m->bodies[i].mesh_path[0] && stat(m->bodies[i].mesh_path, &st) == 0) e->mesh_bytes += (double)st.st_size;
+    }
+    e->total_bytes = e->csv_bytes + e->frame_bytes + e->mesh_bytes;
 }
 
 int output_check_space(const char *root, const OutputEstimate *e, ElbowError *err) {
@@ -604,10 +609,64 @@ int output_close_csv(RunOutput *o, ElbowError *err) {
     return rc;
 }
 
+/* copies the file at from to the new file to (O_EXCL); 0 or ELBOW_EXIT_OUTPUT */
+static int copy_file(const char *from, const char *to, ElbowError *err) {
+    FILE *in = fopen(from, "rb");
+    if (!in) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot read it to copy it into the run folder: %s", from, strerror(errno));
+    FILE *out = output_fopen_new(to);
+    if (!out) {
+        int e = errno;
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", to, strerror(e));
+    }
+    char buf[65536];
+    size_t n;
+    int failed = 0;
+    int e = 0;
+    while (!failed && (n = fread(buf, 1, sizeof buf, in)) > 0) {
+        errno = 0;
+        failed = fwrite(buf, 1, n, out) != n;
+        if (failed) e = errno ? errno : EIO;
+    }
+    int read_failed = ferror(in);
+    fclose(in);
+    if (failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", to, strerror(e));
+    }
+    if (read_failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: read failed while copying it into the run folder", from);
+    }
+    return output_fclose_checked(out, to, err);
+}
+
 int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
     memset(o, 0, sizeof *o);
     if (output_folder_open(&o->folder, m->output.root, m->output.name, "run", force, err)) return err->code;
     char path[ELBOW_PATH_MAX + 256];
+    /* the meshes travel with the run: copies in meshes/, named relative to the resolved scene,
+     * so that the folder can be moved or shared and still re-run bit for bit */
+    int nmeshes = 0;
+    for (int i = 0; i < m->nbodies; i++) nmeshes += m->bodies[i].mesh_path[0] != '\0';
+    if (nmeshes) {
+        snprintf(path, sizeof path, "%s/" OUTPUT_MESH_DIR, o->folder.tmp_dir);
+        if (mkdir(path, 0777) != 0) {
+            int e = errno;
+            output_abort(o);
+            return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
+        }
+        for (int i = 0; i < m->nbodies; i++) {
+            if (!m->bodies[i].mesh_path[0]) continue;
+            char name[ELBOW_NAME_MAX + 32], copy[sizeof o->folder.tmp_dir + sizeof name + 16];
+            scene_resolved_mesh_name(&m->bodies[i], name, sizeof name);
+            snprintf(copy, sizeof copy, "%s/" OUTPUT_MESH_DIR "/%s", o->folder.tmp_dir, name);
+            if (copy_file(m->bodies[i].mesh_path, copy, err)) {
+                output_abort(o);
+                return err->code;
+            }
+        }
+    }
     snprintf(path, sizeof path, "%s/scene.resolved.yaml", o->folder.tmp_dir);
     FILE *f = output_fopen_new(path);
     if (!f) {
@@ -615,7 +674,7 @@ int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
         output_abort(o);
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
     }
-    int bad = scene_write_resolved(m, f);
+    int bad = scene_write_resolved_in(m, nmeshes ? OUTPUT_MESH_DIR : NULL, f);
     int e = errno;
     if (output_fclose_checked(f, path, err) || bad) {
         output_abort(o);
@@ -681,9 +740,89 @@ void output_abort(RunOutput *o) {
     output_folder_abort(&o->folder);
 }
 
+/* the rows of a CSV file (lines after the header); -1 if it cannot be read */
+static long count_rows(FILE *f) {
+    long lines = 0;
+    int c, last = '\n';
+    while ((c = getc(f)) != EOF) {
+        if (c == '\n') lines++;
+        last = c;
+    }
+    if (last != '\n') lines++;
+    if (ferror(f)) return -1;
+    rewind(f);
+    return lines - 1;
+}
+
+int output_write_sto(const char *csv_path, const char *sto_path, const char *name, ElbowError *err) {
+    FILE *in = fopen(csv_path, "r");
+    if (!in) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot read it back for the .sto: %s", csv_path, strerror(errno));
+    long rows = count_rows(in);
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len = rows >= 0 ? getline(&line, &cap, in) : -1;
+    if (len <= 0) {
+        free(line);
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: no header line to write the .sto from", csv_path);
+    }
+    line[strcspn(line, "\r\n")] = '\0';
+    /* the columns: count them and mark the ones in radians */
+    int ncols = 1;
+    for (const char *p = line; *p; p++) ncols += *p == ',';
+    unsigned char *rad = calloc((size_t)ncols, 1);
+    FILE *out = rad ? output_fopen_new(sto_path) : NULL;
+    if (!out) {
+        int e = rad ? errno : ENOMEM;
+        free(rad);
+        free(line);
+        fclose(in);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", sto_path, strerror(e));
+    }
+    fprintf(out, "%s\nversion=1\nnRows=%ld\nnColumns=%d\ninDegrees=yes\nendheader\n", name, rows, ncols);
+    int k = 0;
+    for (char *save = NULL, *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), k++) {
+        size_t n = strlen(tok);
+        if (k) fputc('\t', out);
+        if (k == 0 && !strcmp(tok, "time_s")) fputs("time", out);
+        else if (n > 4 && !strcmp(tok + n - 4, "_rad")) {
+            rad[k] = 1;
+            fprintf(out, "%.*s_deg", (int)(n - 4), tok);
+        } else fputs(tok, out);
+    }
+    fputc('\n', out);
+    while ((len = getline(&line, &cap, in)) > 0) {
+        line[strcspn(line, "\r\n")] = '\0';
+        k = 0;
+        /* strsep keeps empty fields (strtok_r would merge them) */
+        for (char *p = line, *tok; (tok = strsep(&p, ",")) != NULL; k++) {
+            if (k) fputc('\t', out);
+            if (k < ncols && rad[k]) fprintf(out, "%.9g", strtod(tok, NULL) * (180.0 / ELBOW_PI));
+            else fputs(tok, out);
+        }
+        fputc('\n', out);
+    }
+    int read_failed = ferror(in);
+    free(rad);
+    free(line);
+    fclose(in);
+    if (read_failed) {
+        fclose(out);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: read failed while writing the .sto", csv_path);
+    }
+    return output_fclose_checked(out, sto_path, err);
+}
+
 int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const RunSummary *sum,
                   int force, ElbowError *err) {
     int io_failed = output_close_csv(o, err) != 0;
+    int sto = 0;
+    if (!io_failed && (m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_STO))) {
+        char sto_path[ELBOW_PATH_MAX + 256];
+        snprintf(sto_path, sizeof sto_path, "%s/timeseries.sto", o->folder.tmp_dir);
+        if (output_write_sto(o->csv_path, sto_path, m->output.name, err)) io_failed = 1;
+        else sto = 1;
+    }
     RunStatus status = io_failed ? RUN_FAILED : sum->status;
     const char *message = sum->message;
     if (io_failed && (!message || !message[0])) message = err->msg;
@@ -739,6 +878,12 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
     if (o->formats & (1u << OUTPUT_FORMAT_CSV)) fprintf(f, "  timeseries: timeseries.csv\n");
     if (o->formats & (1u << OUTPUT_FORMAT_HDF5)) fprintf(f, "  timeseries_hdf5: timeseries.h5\n");
     fprintf(f, "  scene: scene.resolved.yaml\n  model_report: model_report.yaml\n");
+    for (int i = 0, first = 1; i < m->nbodies; i++)
+        if (m->bodies[i].mesh_path[0]) {
+            if (first) fputs("  meshes: " OUTPUT_MESH_DIR "/\n", f);
+            first = 0;
+        }
+    if (sto) fprintf(f, "  storage: timeseries.sto\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {
         free(body);

@@ -21,6 +21,13 @@ typedef struct {
     int video;                    /* 1 = frames + frames.mp4 (ffmpeg) */
     int plots;                    /* 1 = PNG figures of the run next to its CSV */
     int allow_large;              /* 1 = run even if the estimated output exceeds the free space */
+    int report;                   /* 1 = the caller makes report.html (report.h) in the placed
+                                     folder: named in the summary (run.c cannot: report.c uses it) */
+    /* set by a sweep for its runs (which are quiet): shown in their progress lines, e.g.
+     * "run 2 of 4", so that a sweep shows progress unless it is quiet itself; NULL otherwise */
+    const char *progress_label;
+    int defer_warnings;           /* 1 = leave the video warning in RunResult (a sweep prints it
+                                     once its folder, and so the run's, is in place) */
 } RunOptions;
 
 #define RUN_MAX_REPORTED_MUSCLES 64
@@ -38,6 +45,7 @@ typedef struct {
     double max_residual;          /* [m] worst of eqs. 3-5 over the run */
     double max_axial;             /* [rad] worst |eq. 6| over the run */
     long frames;                  /* PNG frames written */
+    char video_warning[2048];     /* with defer_warnings: why there is no video ("" if none) */
 } RunResult;
 
 /* runs a scene end to end; returns 0 or an ELBOW_EXIT_* code with err filled */
@@ -67,6 +75,8 @@ long run_moment_arms(const ElbowModel *m, int coordinate, double step_deg, doubl
 /* prints the moment arm [m] of every muscle over the range of one coordinate (the other
  * held at its initial value) as CSV */
 int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, FILE *f, ElbowError *err);
+/* the same in centimetres (cm = 1) or metres (cm = 0); the comment line names the unit */
+int run_moment_arm_table_units(const ElbowModel *m, int coordinate, double step_deg, int cm, FILE *f, ElbowError *err);
 
 /* the values a coordinate takes in `elbowsim lengths`: lo, lo + step, ... up to hi [rad];
  * step 0: lo alone */

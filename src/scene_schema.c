@@ -283,7 +283,7 @@ static const SchemaKey output_keys[] = {
     STR(OutputDef, "name", name, "", 0, "letters, digits, _-. (default: the scene file's name)", "run folder name under root"),
     INT(OutputDef, "record_every", record_every, "steps", 1, 1, 1e9, 0, "a CSV row every N steps"),
     CUSTOM("format", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "[csv]", "a list of csv, hdf5, sto",
-           "time-series files: timeseries.csv, timeseries.h5, timeseries.sto (also --format csv,hdf5)"),
+           "time-series files: timeseries.csv, timeseries.h5, timeseries.sto (OpenSim Storage); --format csv,hdf5,sto overrides"),
 };
 SECTION(scene_output_schema, "output", output_keys, "where the run goes");
 
