@@ -16,6 +16,7 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
+pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # sweep designs (random, lhs) and sensitivities
 
 # dReal must match the installed library: Debian's ODE is double precision and its
 # precision.h defines dDOUBLE itself, so we pass no precision define.
@@ -120,8 +121,10 @@ elbow_layer(elbow_app
   src/api.c         # the public C API (include/elbowsim/elbowsim.h)
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
+  src/sweep.c       # sweep designs, resumable sweep folders, local workers, Slurm job arrays
+  src/gather.c      # a sweep's table, series, figures and sensitivities
 )
-target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
+target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT PkgConfig::GSL)
 
 # the layers as static libraries of their own (a program may link the core alone). Linking
 # an object library directly adds its objects; its dependencies pass only their usage
@@ -156,7 +159,7 @@ install(TARGETS elbowsim elbowsim_shared elbowsim_static
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/elbowsim/elbowsim.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/elbowsim)
-set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt")
+set(ELBOW_PC_REQUIRES_PRIVATE "ode libfyaml assimp libpng nlopt gsl")
 if(ELBOW_WITH_RENDER)
   string(APPEND ELBOW_PC_REQUIRES_PRIVATE " osmesa")
 endif()

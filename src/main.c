@@ -12,6 +12,8 @@
 #include "run.h"
 #include "scene.h"
 #include "study.h"
+#include "gather.h"
+#include "sweep.h"
 
 #define MAX_OVERRIDES 256
 
@@ -22,6 +24,11 @@ static void usage(FILE *f) {
             "       elbowsim moment-arms <scene.yaml> [--coordinate flexion|pronation] [--step DEG]\n"
             "       elbowsim inverse-dynamics <scene.yaml> --motion FILE.{csv,mot,sto} [--cutoff HZ] [--passive] [--set ...] [--force]\n"
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
+            "       elbowsim sweep <scene.yaml> [--jobs N] [--slurm [--submit] [--slurm-opts 'OPTS'] [--chunk K] [--max-parallel M]]\n"
+            "                      [--set ...] [--force] [--no-gather] [--no-plots] [--quiet]\n"
+            "       elbowsim run <scene.yaml> --sweep-index I   row I of the scene's sweep design (what a Slurm task runs)\n"
+            "       elbowsim sweep-status <sweep-folder>      done, failed, running and missing rows\n"
+            "       elbowsim gather <sweep-folder> [--series COL,...] [--every N] [--response COL] [--no-plots]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
             "       elbowsim schema [--markdown]   every scene key: unit, default, range, meaning\n"
             "       elbowsim --version | --help\n"
@@ -38,6 +45,15 @@ static void usage(FILE *f) {
             "  inverse-dynamics  net flexion/pronation moments of a motion (and the joint reactions)\n"
             "  static-opt        muscle activations minimising sum a^P (default 2) for those moments;\n"
             "                    without --motion or --pose: the scene's initial pose (a sweep: one case per value)\n"
+            "  sweep   run the scene's sweep: design (grid, zip, random, lhs) in design.csv, one run folder\n"
+            "          per row under <output.root>/<output.name>/; rerunning resumes (only missing or failed rows)\n"
+            "  --jobs N   local worker processes (default 1)\n"
+            "  --slurm    write a Slurm job-array script for the rows left (slurm/array_NNN.sbatch);\n"
+            "             --submit also submits it with sbatch; --slurm-opts passes #SBATCH options\n"
+            "             (e.g. '--partition=short --time=00:10:00 --mem=1G'); --chunk K rows per task;\n"
+            "             --max-parallel M tasks at once (%%M)\n"
+            "  gather  sweep.csv: one row per run (design values, summary measures, status), figures,\n"
+            "          sensitivity.csv; --series adds sweep_series.csv with those timeseries columns\n"
             "  --cutoff  low-pass cut-off of the motion [Hz], default 6 (zero-lag 4th-order Butterworth); 0 = none\n"
             "  --passive inverse dynamics: include the passive muscle forces and the joint damping\n"
             "\n"
@@ -59,6 +75,50 @@ static int stdout_checked(int rc) {
 }
 
 static int real_main(int argc, char **argv);
+
+/* sweep-status and gather: a sweep folder and options */
+static int sweep_folder_main(const char *cmd, int argc, char **argv) {
+    const char *dir = NULL;
+    GatherOptions g = {0};
+    g.plots = 1;
+    g.every = 1;
+    int is_gather = !strcmp(cmd, "gather");
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (is_gather && !strcmp(a, "--series") && v) {
+            g.series = v, i++;
+        } else if (is_gather && !strcmp(a, "--response") && v) {
+            g.response = v, i++;
+        } else if (is_gather && !strcmp(a, "--every") && v) {
+            char *end;
+            long n = strtol(v, &end, 10);
+            if (*end || n < 1 || n > 1000000000L) {
+                fprintf(stderr, "elbowsim: --every takes a whole number >= 1, not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            g.every = (int)n, i++;
+        } else if (is_gather && !strcmp(a, "--no-plots")) {
+            g.plots = 0;
+        } else if (is_gather && (!strcmp(a, "--quiet") || !strcmp(a, "-q"))) {
+            g.quiet = 1;
+        } else if (a[0] == '-' || dir) {
+            fprintf(stderr, "elbowsim: %s: unexpected argument '%s'\n", cmd, a);
+            usage(stderr);
+            return ELBOW_EXIT_USAGE;
+        } else {
+            dir = a;
+        }
+    }
+    if (!dir) {
+        fprintf(stderr, "elbowsim: %s needs a sweep folder\n", cmd);
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    run_install_signal_handlers();
+    int rc = is_gather ? gather_sweep(dir, &g, &err) : sweep_status(dir, stdout, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
 
 /* inverse-dynamics and static-opt: options into StudyOptions, then study.c */
 static int study_main(const char *cmd, int argc, char **argv) {
@@ -192,7 +252,8 @@ static int real_main(int argc, char **argv) {
         return 0;
     }
     if (!strcmp(cmd, "inverse-dynamics") || !strcmp(cmd, "static-opt")) return study_main(cmd, argc, argv);
-    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms")) {
+    if (!strcmp(cmd, "sweep-status") || !strcmp(cmd, "gather")) return sweep_folder_main(cmd, argc, argv);
+    if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "moment-arms") && strcmp(cmd, "sweep")) {
         fprintf(stderr, "elbowsim: unknown command '%s'\n", cmd);
         usage(stderr);
         return ELBOW_EXIT_USAGE;
@@ -201,8 +262,48 @@ static int real_main(int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
+    long sweep_index = -1;
+    SweepOptions so = {0};
+    so.jobs = 1;
+    so.chunk = 1;
+    so.gather = 1;
+    int is_sweep = !strcmp(cmd, "sweep");
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if ((!strcmp(cmd, "run") && !strcmp(a, "--sweep-index")) ||
+            (is_sweep && (!strcmp(a, "--jobs") || !strcmp(a, "--chunk") || !strcmp(a, "--max-parallel")))) {
+            char *end;
+            long n = v ? strtol(v, &end, 10) : -1;
+            long lo = strcmp(a, "--sweep-index") == 0 ? 0 : strcmp(a, "--max-parallel") == 0 ? 0 : 1;
+            if (!v || *end || n < lo || n > 10000000L) {
+                fprintf(stderr, "elbowsim: %s takes a whole number >= %ld, not '%s'\n", a, lo, v ? v : "");
+                return ELBOW_EXIT_USAGE;
+            }
+            if (!strcmp(a, "--sweep-index")) sweep_index = n;
+            else if (!strcmp(a, "--jobs")) so.jobs = (int)(n > 1024 ? 1024 : n);
+            else if (!strcmp(a, "--chunk")) so.chunk = (int)n;
+            else so.max_parallel = (int)n;
+            i++;
+            continue;
+        }
+        if (is_sweep && !strcmp(a, "--slurm")) {
+            so.slurm = 1;
+            continue;
+        }
+        if (is_sweep && !strcmp(a, "--submit")) {
+            so.submit = 1;
+            continue;
+        }
+        if (is_sweep && !strcmp(a, "--no-gather")) {
+            so.gather = 0;
+            continue;
+        }
+        if (is_sweep && !strcmp(a, "--slurm-opts") && v) {
+            so.slurm_opts = v;
+            i++;
+            continue;
+        }
         if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) {
@@ -272,7 +373,7 @@ static int real_main(int argc, char **argv) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
-        if (!rc) rc = run_check_sweep(scene, overrides, noverrides, m, &err); /* as `run` checks them */
+        if (!rc) rc = sweep_check(scene, overrides, noverrides, m, &err); /* as `sweep` checks them */
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         else {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
@@ -288,7 +389,25 @@ static int real_main(int argc, char **argv) {
     run_install_signal_handlers();
     RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large};
     RunResult res;
-    int rc = run_scene(&opt, &res, &err);
+    memset(&res, 0, sizeof res);
+    if (so.submit && !so.slurm) {
+        fprintf(stderr, "elbowsim: --submit goes with --slurm\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    int rc;
+    if (sweep_index >= 0) {
+        rc = sweep_run_index(&opt, sweep_index, &res, &err);
+    } else {
+        /* a scene with a sweep: `run` runs its whole design, as `sweep` does */
+        int has = sweep_scene_has_sweep(scene, overrides, noverrides, &err);
+        if (has < 0) rc = -has;
+        else if (has || is_sweep) {
+            so.run = opt;
+            rc = sweep_run(&so, &err);
+        } else {
+            rc = run_scene(&opt, &res, &err);
+        }
+    }
     if (rc) {
         fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         if (res.out_dir[0]) fprintf(stderr, "elbowsim: partial output kept in %s/ (metadata.yaml says why)\n", res.out_dir);

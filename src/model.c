@@ -69,6 +69,16 @@ void model_free(ElbowModel *m) {
     m->neurons = NULL;
     m->stimuli = NULL;
     m->nmuscles = m->nneurons = m->nstimuli = 0;
+    for (int i = 0; i < m->sweep.nkeys; i++) {
+        SweepKeyDef *k = &m->sweep.keys[i];
+        free(k->values);
+        free(k->value_line);
+        free(k->value_col);
+        k->values = NULL;
+        k->value_line = k->value_col = NULL;
+        k->nvalues = 0;
+    }
+    m->sweep.nkeys = 0;
 }
 
 int model_find_muscle(const ElbowModel *m, const char *name) {

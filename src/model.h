@@ -185,15 +185,44 @@ typedef struct {
     int record_every;          /* write a CSV row every N steps */
 } OutputDef;
 
-#define ELBOW_MAX_SWEEP 64
+/* A parameter sweep (a design of runs): the scene runs once per design row, with each swept
+ * key set to that row's value. The scene states the design; sweep.c expands it into rows
+ * (sweep_design_build) and writes them to design.csv before anything runs. */
+#define ELBOW_MAX_SWEEP_KEYS 16        /* keys of one design */
+#define ELBOW_MAX_SWEEP_VALUES 10000   /* values listed for one key */
+#define ELBOW_MAX_SWEEP_RUNS 100000    /* rows of one design */
+#define ELBOW_SWEEP_VALUE_MAX 256      /* YAML text of one value */
 
-/* a parameter sweep: the scene is run once per value, with `key` set to it */
+typedef enum {
+    SWEEP_GRID = 0, /* every combination of the keys' values (the first key varies slowest) */
+    SWEEP_ZIP,      /* the i-th value of every key together; all lists equally long */
+    SWEEP_RANDOM,   /* `count` independent uniform samples within each key's range */
+    SWEEP_LHS       /* Latin hypercube: `count` samples, one in each of `count` equal strata per key */
+} SweepDesignKind;
+#define SWEEP_DESIGN_COUNT 4
+extern const char *const sweep_design_names[SWEEP_DESIGN_COUNT]; /* grid, zip, random, lhs */
+
 typedef struct {
     char key[256];                 /* dotted scene key, e.g. experiment.loads.weight.weight_kg */
-    int nvalues;                   /* 0 = no sweep */
-    char values[ELBOW_MAX_SWEEP][64]; /* YAML scalar text of each value */
-    char values_file[ELBOW_PATH_MAX]; /* file the values list came from, and each value's */
-    int value_line[ELBOW_MAX_SWEEP], value_col[ELBOW_MAX_SWEEP]; /* line:col, for messages */
+    int line, col;                 /* where the key was named, for messages */
+    char values_file[ELBOW_PATH_MAX]; /* file its values (or range) came from */
+    int nvalues;                   /* grid/zip: listed values (0 for a range) */
+    char (*values)[ELBOW_SWEEP_VALUE_MAX]; /* [nvalues] YAML text of each value (owned) */
+    int *value_line, *value_col;   /* [nvalues] line:col of each value (owned) */
+    int has_range;                 /* random/lhs: sampled uniformly in [lo, hi] */
+    double lo, hi;                 /* range, in the key's scene unit */
+    int integer;                   /* random/lhs: samples rounded to whole numbers */
+} SweepKeyDef;
+
+typedef struct {
+    int nkeys;                     /* 0 = no sweep */
+    SweepDesignKind design;
+    SweepKeyDef keys[ELBOW_MAX_SWEEP_KEYS];
+    int count;                     /* random/lhs: rows */
+    int seed;                      /* random/lhs: generator seed (GSL mt19937) */
+    char file[ELBOW_PATH_MAX];     /* file the sweep: block came from */
+    int line, col;                 /* of the sweep: block */
+    int short_form;                /* given as key: with values: (messages say sweep.values[i]) */
 } SweepDef;
 
 /* ------------------------------------------------------------ enum names --- */

@@ -306,6 +306,12 @@ int output_folder_open(RunFolder *d, const char *root, const char *name, const c
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
     }
     fputs(head, f);
+    /* who is writing it: sweep-status tells a live run from one whose process died */
+    char host[256] = "";
+    if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    fputs("host: ", f);
+    yaml_write_quoted(f, host);
+    fprintf(f, "\npid: %ld\n", (long)getpid());
     if (output_fclose_checked(f, path, err)) {
         unlink(path);
         rmdir(d->tmp_dir);
@@ -652,6 +658,7 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
             else fputs("null}\n", f);
         }
     }
+    if (sum->summary_yaml) fputs(sum->summary_yaml, f);
     fprintf(f, "files:\n  timeseries: timeseries.csv\n  scene: scene.resolved.yaml\n");
     if (sum->frames) fprintf(f, "  frames: frames/frame_%%06d.png\n");
     if (fclose(f) != 0 || !body) {

@@ -78,6 +78,7 @@ typedef struct {
     double setup_seconds; /* scene parse + meshes + build */
     long steps;
     long frames;          /* PNG frames written */
+    const char *summary_yaml; /* "summary:" block of measures (run.c), or NULL */
 } RunSummary;
 
 /* what a run will write, estimated before it starts */

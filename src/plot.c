@@ -989,3 +989,76 @@ static int plot_table(const char *dir, const char *csvname, const char *prefix, 
 }
 
 int plot_sweep(const char *dir, ElbowError *err) { return plot_sweep_files(dir, NULL, err); }
+
+/* ------------------------------------------------------------------------------------ */
+/* gathered sweeps (gather.c computes the numbers)                                        */
+
+int plot_points(const char *dir, const char *file, const char *title, const char *xlabel, const char *ylabel,
+                const double *x, const double *const *ys, const char *const *labels, int nser, size_t n,
+                PlotFiles *made, ElbowError *err) {
+    int rc = check_dir(dir, err);
+    if (rc) return rc;
+    if (nser > MAX_SWEEP_COLS) nser = MAX_SWEEP_COLS;
+    Series ser[MAX_SWEEP_COLS];
+    int ns = 0;
+    for (int i = 0; i < nser && !rc; i++) {
+        if (series_make(&ser[ns], x, ys[i], n, labels[i])) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "out of memory");
+        else ns++;
+    }
+    if (!rc && ns > 0) {
+        char t[600], xl[300];
+        pl_text_n(t, sizeof t, title, 0);
+        pl_text_n(xl, sizeof xl, xlabel, 0);
+        Panel p = {ylabel, ser, ns, 0, 0, 1, "no finished run has a value"};
+        rc = figure(dir, file, t, xl, &p, 1, made, err);
+    }
+    for (int i = 0; i < ns; i++) series_free(&ser[i]);
+    return rc;
+}
+
+int plot_tornado(const char *dir, const char *file, const char *title, const char *xlabel,
+                 const char *const *labels, const double *effect, int n, PlotFiles *made, ElbowError *err) {
+    int rc = check_dir(dir, err);
+    if (rc) return rc;
+    if (n < 1) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: no effects to draw", file);
+    double m = 0;
+    for (int i = 0; i < n; i++)
+        if (isfinite(effect[i])) m = fmax(m, fabs(effect[i]));
+    if (!(m > 0)) m = 1;
+    m *= 1.15;
+    if (elbow_interrupted()) return elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "interrupted by signal while plotting");
+    Fig g;
+    rc = fig_begin(&g, dir, file, err);
+    if (rc) return rc;
+    pladv(0);
+    /* the labels sit left of the bars: the widest one sets the left edge */
+    int maxc = 8;
+    for (int i = 0; i < n; i++) maxc = utf8_chars(labels[i]) > maxc ? utf8_chars(labels[i]) : maxc;
+    if (maxc > 48) maxc = 48;
+    double vx0 = fmin(0.55, 0.05 + 0.0105 * maxc);
+    plvpor(vx0, 0.95, 0.12, 0.90);
+    plwind(-m, m, 0, n);
+    plcol0(COL_GRID);
+    plbox("g", 0, 0, "", 0, 0);
+    plcol0(COL_FG);
+    plbox("bcnst", 0, 0, "bc", 0, 0);
+    char t[600], xl[300], lab[200];
+    pl_text_n(xl, sizeof xl, xlabel, 0);
+    pl_text_n(t, sizeof t, title, 0);
+    pllab(xl, "", t);
+    for (int i = 0; i < n; i++) {
+        double y0 = n - i - 1 + 0.2, y1 = n - i - 0.2; /* the first (largest) on top */
+        double e = isfinite(effect[i]) ? effect[i] : 0;
+        PLFLT bx[4] = {0, e, e, 0}, by[4] = {y0, y0, y1, y1};
+        plcol0(e >= 0 ? COL_LINE0 : COL_LINE0 + 1);
+        plfill(4, bx, by);
+        plcol0(COL_FG);
+        pl_text_n(lab, sizeof lab, labels[i], 48);
+        plptex(-m, 0.5 * (y0 + y1), 1, 0, 1.02, lab);
+        char v[64];
+        snprintf(v, sizeof v, isfinite(effect[i]) ? "%.3f" : "n/a", effect[i]);
+        plptex(e >= 0 ? e : e, 0.5 * (y0 + y1), 1, 0, e >= 0 ? -0.1 : 1.1, v);
+    }
+    pljoin(0, 0, 0, n);
+    return fig_end(&g, made, err);
+}

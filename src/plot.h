@@ -49,6 +49,15 @@ int plot_sweep_files(const char *dir, PlotFiles *made, ElbowError *err);
  * columns ending in _activation, _force_N, _Nm) */
 int plot_static_opt_files(const char *dir, PlotFiles *made, ElbowError *err);
 
+/* a gathered sweep's response(s) against one swept value: nser series ys[i][0..n) over
+ * x[0..n) (sorted by x; NaN = a run without a value, left out), points and lines */
+int plot_points(const char *dir, const char *file, const char *title, const char *xlabel, const char *ylabel,
+                const double *x, const double *const *ys, const char *const *labels, int nser, size_t n,
+                PlotFiles *made, ElbowError *err);
+/* a tornado chart: one horizontal bar per effect[i] (given largest first), labelled */
+int plot_tornado(const char *dir, const char *file, const char *title, const char *xlabel,
+                 const char *const *labels, const double *effect, int n, PlotFiles *made, ElbowError *err);
+
 /* 1 if this build makes figures (ELBOW_WITH_PLOT=ON), 0 if plot.c was left out */
 int plot_available(void);
 

@@ -34,3 +34,16 @@ void plot_line_rgb(int i, int rgb[3]) {
     (void)i;
     rgb[0] = rgb[1] = rgb[2] = 0;
 }
+
+int plot_points(const char *dir, const char *file, const char *title, const char *xlabel, const char *ylabel,
+                const double *x, const double *const *ys, const char *const *labels, int nser, size_t n,
+                PlotFiles *made, ElbowError *err) {
+    (void)dir, (void)file, (void)title, (void)xlabel, (void)ylabel, (void)x, (void)ys, (void)labels, (void)nser, (void)n;
+    return plot_sweep_files(dir, made, err);
+}
+
+int plot_tornado(const char *dir, const char *file, const char *title, const char *xlabel,
+                 const char *const *labels, const double *effect, int n, PlotFiles *made, ElbowError *err) {
+    (void)file, (void)title, (void)xlabel, (void)labels, (void)effect, (void)n;
+    return plot_sweep_files(dir, made, err);
+}

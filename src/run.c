@@ -46,30 +46,6 @@ int run_load_model(const char *scene, const char *const *overrides, int noverrid
     return finalize_model(m, err);
 }
 
-int run_check_sweep(const char *scene, const char *const *overrides, int noverrides, const ElbowModel *m,
-                    ElbowError *err) {
-    const SweepDef *sw = &m->sweep;
-    const char **ov = calloc((size_t)noverrides + 2, sizeof *ov);
-    ElbowModel *vm = calloc(1, sizeof *vm);
-    int rc = 0;
-    if (!ov || !vm) rc = elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
-    for (int v = 0; v < sw->nvalues && !rc; v++) {
-        char set_value[400];
-        snprintf(set_value, sizeof set_value, "%s=%s", sw->key, sw->values[v]);
-        for (int k = 0; k < noverrides; k++) ov[k] = overrides[k];
-        ov[noverrides] = "sweep=null";
-        ov[noverrides + 1] = set_value;
-        ElbowError verr = {0, ""};
-        if (run_load_model(scene, ov, noverrides + 2, vm, &verr))
-            rc = elbow_fail(err, verr.code, "%.1000s:%d:%d: sweep.values[%d]: with %s = %s: %.900s", sw->values_file,
-                            sw->value_line[v], sw->value_col[v], v, sw->key, sw->values[v], verr.msg);
-        model_free(vm);
-    }
-    free(vm);
-    free(ov);
-    return rc;
-}
-
 static void progress(const SimState *s, double duration, double t0) {
     double wall = run_now_seconds() - t0;
     fprintf(stderr, "\r  t = %7.2f / %.2f s  (%3.0f%%, %.1f s wall)", s->time, duration,
@@ -150,102 +126,6 @@ int run_moment_arm_table(const ElbowModel *m, int coordinate, double step_deg, F
 }
 
 
-/* a sweep: one run per value (key=value appended to the overrides) into
- * <root>/<name>/<leaf>_<value>/, then <root>/<name>/sweep.csv with the settled state of each
- * (the state at the end of the run) and the sweep plots */
-static int run_sweep(const RunOptions *opt, const ElbowModel *m, RunResult *res, ElbowError *err) {
-    const SweepDef *sw = &m->sweep;
-    char path[ELBOW_PATH_MAX + 200];
-    RunFolder fold;
-    /* every value is checked before anything is run or written */
-    if (run_check_sweep(opt->scene_path, opt->overrides, opt->noverrides, m, err)) return err->code;
-    elbow_interrupt_set_loading(0); /* the sweep folder exists from here on */
-    if (output_folder_open(&fold, m->output.root, m->output.name, "sweep", opt->force, err)) return err->code;
-    const char *tmp = fold.tmp_dir;
-    const char *leaf = strrchr(sw->key, '.');
-    leaf = leaf ? leaf + 1 : sw->key;
-    snprintf(path, sizeof path, "%s/sweep.csv", tmp);
-    FILE *csv = output_fopen_new(path);
-    if (!csv) {
-        int e = errno;
-        output_folder_abort(&fold);
-        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
-    }
-    fprintf(csv, "%s,settled_flexion_deg,settled_elevation_deg,settled_pronation_deg,final_flexion_rate_deg_s", leaf);
-    for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) fprintf(csv, ",%s_tension_N", m->muscles[i].name);
-    fputc('\n', csv);
-    int rc = 0, done = 0;
-    for (int v = 0; v < sw->nvalues && !rc; v++) {
-        const char *ov[260];
-        int n = 0;
-        for (int k = 0; k < opt->noverrides && n < 250; k++) ov[n++] = opt->overrides[k];
-        char set_value[400], set_root[ELBOW_PATH_MAX + 160], set_name[200];
-        snprintf(set_value, sizeof set_value, "%s=%s", sw->key, sw->values[v]);
-        /* the folder name as a YAML double-quoted string: --set values are parsed as YAML */
-        char quoted[ELBOW_PATH_MAX + 130];
-        size_t q = 0;
-        quoted[q++] = '"';
-        for (const char *c = tmp; *c && q + 3 < sizeof quoted; c++) {
-            if (*c == '"' || *c == '\\') quoted[q++] = '\\';
-            quoted[q++] = *c;
-        }
-        quoted[q++] = '"';
-        quoted[q] = '\0';
-        snprintf(set_root, sizeof set_root, "output.root=%s", quoted);
-        snprintf(set_name, sizeof set_name, "output.name=%.60s_%.60s", leaf, sw->values[v]);
-        ov[n++] = "sweep=null";
-        ov[n++] = set_value;
-        ov[n++] = set_root;
-        ov[n++] = set_name;
-        RunOptions sub = *opt;
-        sub.overrides = ov;
-        sub.noverrides = n;
-        sub.quiet = 1;
-        RunResult r;
-        if (!opt->quiet) printf("elbowsim: sweep %s = %s ...\n", sw->key, sw->values[v]);
-        rc = run_scene(&sub, &r, err);
-        if (!rc && run_interrupted()) rc = elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "sweep interrupted by signal after %d of %d runs", v + 1, sw->nvalues);
-        if (rc) break;
-        fprintf(csv, "%s,%.6f,%.6f,%.6f,%.6g", sw->values[v], RAD2DEG(r.final_flexion), RAD2DEG(r.final_elevation),
-                RAD2DEG(r.final_pronation), RAD2DEG(r.final_flexion_rate));
-        for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) fprintf(csv, ",%.6f", r.final_tension[i]);
-        fputc('\n', csv);
-        if (fflush(csv) != 0 || ferror(csv)) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", path, strerror(errno ? errno : EIO));
-        res->steps += r.steps;
-        res->wall_seconds += r.wall_seconds;
-        done++;
-    }
-    if (output_fclose_checked(csv, path, err) && !rc) rc = err->code;
-    if (!rc && plot_available()) {
-        ElbowError perr = {0, ""};
-        int prc = plot_sweep(tmp, &perr);
-        if (prc == ELBOW_EXIT_INTERRUPTED) rc = elbow_fail(err, prc, "sweep interrupted by signal while plotting");
-        else if (prc) fprintf(stderr, "elbowsim: warning: sweep plots: %s\n", perr.msg);
-    }
-    RunStatus status = rc == 0 ? RUN_COMPLETE : rc == ELBOW_EXIT_INTERRUPTED ? RUN_INTERRUPTED : RUN_FAILED;
-    char body[ELBOW_PATH_MAX + 600] = "";
-    FILE *bf = fmemopen(body, sizeof body, "w");
-    if (bf) {
-        fputs("sweep_key: ", bf);
-        yaml_write_quoted(bf, sw->key);
-        fprintf(bf, "\nvalues: %d\nruns_done: %d\nfiles:\n  table: sweep.csv\n", sw->nvalues, done);
-        fclose(bf);
-    }
-    if (output_write_metadata(tmp, "sweep", status, body, err) && !rc) {
-        rc = err->code;
-        status = RUN_FAILED;
-        output_write_metadata(tmp, "sweep", status, body, NULL);
-    }
-    int prc = output_folder_place(&fold, status, opt->force, err);
-    snprintf(res->out_dir, sizeof res->out_dir, "%s", fold.done_dir);
-    output_folder_retarget(&fold, err->msg, sizeof err->msg); /* a run's message names the placed folder */
-    if (rc) return rc;
-    if (prc) return prc;
-    if (!opt->quiet) printf("elbowsim: sweep of %d runs done; outputs: %s/ (sweep.csv, sweep_*.png, one folder per value)\n",
-                            sw->nvalues, fold.done_dir);
-    return 0;
-}
-
 /* finalizes a parsed model (meshes, mass) and runs it; takes ownership of m */
 static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err);
 
@@ -256,9 +136,11 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err) {
     if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     model_init(m);
     int rc = scene_load(opt->scene_path, opt->overrides, opt->noverrides, m, err);
-    if (!rc && opt->write_output && m->sweep.nvalues > 0) {
-        /* a scene with a sweep runs once per value */
-        rc = run_sweep(opt, m, res, err);
+    if (!rc && opt->write_output && m->sweep.nkeys > 0) {
+        /* a design of runs is sweep.c's (elbowsim sweep / run --sweep-index), which runs
+         * each row as a plain scene */
+        rc = elbow_fail(err, ELBOW_EXIT_USAGE, "%s holds a sweep: run it with `elbowsim sweep` (or `elbowsim run`, "
+                        "which runs the whole design), or one row with --sweep-index", opt->scene_path);
     } else if (!rc) {
         return run_model(opt, m, t_setup, res, err);
     }
@@ -273,6 +155,43 @@ static int run_model_end(ElbowModel *m, SimState *s, int rc) {
     model_free(m);
     free(m);
     return rc;
+}
+
+/* extremes over the run, for the summary (one pass over the muscles per step, no allocation) */
+static void run_track(RunResult *res, const ElbowModel *m, const SimState *s) {
+    res->min_flexion = fmin(res->min_flexion, s->flexion);
+    res->max_flexion = fmax(res->max_flexion, s->flexion);
+    res->min_pronation = fmin(res->min_pronation, s->pronation);
+    res->max_pronation = fmax(res->max_pronation, s->pronation);
+    for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++)
+        res->peak_tension[i] = fmax(res->peak_tension[i], s->muscle[i].tension);
+}
+
+/* the run's summary measures, a "summary:" block of metadata.yaml (gathered by sweeps) */
+static char *run_summary_yaml(const RunResult *res, const ElbowModel *m, const SimState *s) {
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f) return NULL;
+    int nm = m->nmuscles < RUN_MAX_REPORTED_MUSCLES ? m->nmuscles : RUN_MAX_REPORTED_MUSCLES;
+    fputs("summary:\n", f);
+    fprintf(f, "  final_flexion_deg: %.17g\n  final_pronation_deg: %.17g\n  final_elevation_deg: %.17g\n",
+            RAD2DEG(s->flexion), RAD2DEG(s->pronation), RAD2DEG(s->forearm_elevation));
+    fprintf(f, "  final_flexion_rate_deg_s: %.17g\n  final_pronation_rate_deg_s: %.17g\n", RAD2DEG(s->flexion_rate),
+            RAD2DEG(s->pronation_rate));
+    fprintf(f, "  min_flexion_deg: %.17g\n  max_flexion_deg: %.17g\n  min_pronation_deg: %.17g\n  max_pronation_deg: %.17g\n",
+            RAD2DEG(res->min_flexion), RAD2DEG(res->max_flexion), RAD2DEG(res->min_pronation), RAD2DEG(res->max_pronation));
+    fprintf(f, "  max_joint_gap_m: %.17g\n  max_ulna_axial_rad: %.17g\n", res->max_residual, res->max_axial);
+    fprintf(f, "  stop_contacts: %ld\n", s->warning[SIM_WARN_STOP_IMPACT].count);
+    fputs("  peak_tension_N:\n", f);
+    for (int i = 0; i < nm; i++) fprintf(f, "    %s: %.17g\n", m->muscles[i].name, res->peak_tension[i]);
+    fputs("  final_tension_N:\n", f);
+    for (int i = 0; i < nm; i++) fprintf(f, "    %s: %.17g\n", m->muscles[i].name, s->muscle[i].tension);
+    if (fclose(f) != 0) {
+        free(text);
+        return NULL;
+    }
+    return text;
 }
 
 static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err) {
@@ -325,6 +244,9 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     double next_sync = 1.0; /* [s] simulated: the CSV is flushed and checked every simulated second */
     RunStatus status = RUN_COMPLETE;
     char message[600] = "";
+    res->min_flexion = res->max_flexion = s->flexion;
+    res->min_pronation = res->max_pronation = s->pronation;
+    for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) res->peak_tension[i] = s->muscle[i].tension;
     int write_failed = opt->write_output && output_row(&out, s) != 0;
     for (long k = 0; k < nsteps && !write_failed; k++) {
         /* frames due at this time (frame j shows t = j / fps, j < duration x fps) */
@@ -352,6 +274,7 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
             if (opt->write_output) output_row(&out, s); /* the faulty state, for diagnosis */
             break;
         }
+        run_track(res, m, s);
         res->max_residual = fmax(res->max_residual, fmax(s->residual_eq3, fmax(s->residual_eq4, s->residual_eq5)));
         res->max_axial = fmax(res->max_axial, fabs(s->residual_eq6));
         if (opt->write_output && (s->step % every == 0 || k + 1 == nsteps) && output_row(&out, s)) write_failed = 1;
@@ -426,8 +349,10 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     res->final_flexion_rate = s->flexion_rate;
     for (int i = 0; i < m->nmuscles && i < RUN_MAX_REPORTED_MUSCLES; i++) res->final_tension[i] = s->muscle[i].tension;
     if (opt->write_output) {
-        RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step, frame};
+        char *summary = run_summary_yaml(res, m, s);
+        RunSummary sum = {status, message, res->wall_seconds, res->setup_seconds, s->step, frame, summary};
         output_finish(&out, m, s, &sum, opt->force, err);
+        free(summary);
         snprintf(res->out_dir, sizeof res->out_dir, "%s", out.folder.done_dir);
         /* messages name the files where they are now, not in the renamed temporary folder */
         output_folder_retarget(&out.folder, err->msg, sizeof err->msg);

@@ -35,6 +35,9 @@ typedef struct {
     double max_residual;          /* [m] worst of eqs. 3-5 over the run */
     double max_axial;             /* [rad] worst |eq. 6| over the run */
     long frames;                  /* PNG frames written */
+    double min_flexion, max_flexion;     /* [rad] over the run */
+    double min_pronation, max_pronation; /* [rad] over the run */
+    double peak_tension[RUN_MAX_REPORTED_MUSCLES]; /* [N] largest tension of each muscle */
 } RunResult;
 
 /* runs a scene end to end; returns 0 or an ELBOW_EXIT_* code with err filled */
@@ -42,12 +45,6 @@ int run_scene(const RunOptions *opt, RunResult *res, ElbowError *err);
 /* loads and finalizes a scene into m (model_init is done here); for check and tests */
 int run_load_model(const char *scene, const char *const *overrides, int noverrides,
                    ElbowModel *m, ElbowError *err);
-/* every sweep value of m (loaded from scene with overrides) checked as its run would load
- * it: the scene with sweep=null and key=value, parsed, validated and finalized (meshes,
- * masses, geometry); 0, or the first failure with the value's file:line:col. Used by both
- * `check` and `run` (before any run of the sweep starts) */
-int run_check_sweep(const char *scene, const char *const *overrides, int noverrides, const ElbowModel *m,
-                    ElbowError *err);
 /* installs SIGINT/SIGTERM handlers that make the loop stop cleanly */
 void run_install_signal_handlers(void);
 /* nonzero once SIGINT or SIGTERM arrived */

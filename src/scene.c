@@ -10,6 +10,7 @@
 #include "scene.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stddef.h>
@@ -425,12 +426,6 @@ static int scene_cross_checks(Walk *w, ElbowModel *m, const SchemaSection *s, co
         }
         return 0;
     }
-    if (s == &scene_sweep_schema) {
-        SweepDef *sw = obj;
-        if (!strncmp(sw->key, "sweep", 5) || !strncmp(sw->key, "output", 6))
-            return fail_at(w, stree_get(n, "key"), "key", "the sweep cannot vary sweep.* or output.* keys");
-        return 0;
-    }
     if (s == &scene_schema) { /* the whole scene */
         ExperimentDef *x = &m->experiment;
         ElbowDef *d = &m->elbow;
@@ -789,29 +784,198 @@ static int read_render(Walk *w, ElbowModel *m, SNode *root) {
     return 0;
 }
 
+/* the YAML text of a sweep value, as `--set key=<text>` parses it back: a scalar as written
+ * (quoted ones re-quoted), or a flow list of scalars */
+static int sweep_value_text(Walk *w, const SNode *c, const char *key, char *out, size_t cap) {
+    size_t n = 0;
+    int ok = 1;
+    if (c->kind == SN_MAP) return fail_at(w, c, key, "expected a scalar or a list of scalars, got a mapping");
+    const SNode *first = c->kind == SN_SEQ ? c->child : c;
+    if (c->kind == SN_SEQ && !first) return fail_at(w, c, key, "expected a scalar or a non-empty list of scalars, got []");
+    if (c->kind == SN_SEQ) out[n++] = '[';
+    for (const SNode *e = first; e && ok; e = c->kind == SN_SEQ ? e->next : NULL) {
+        if (e->kind != SN_SCALAR) return fail_at(w, e, key, "expected a scalar or a list of scalars, got a nested %s", kind_name(e));
+        if (e != first) {
+            if (n + 2 >= cap) { ok = 0; break; }
+            out[n++] = ',';
+            out[n++] = ' ';
+        }
+        if (e->quoted) {
+            if (n + 1 >= cap) { ok = 0; break; }
+            out[n++] = '"';
+            for (const char *t = e->text; *t && ok; t++) {
+                unsigned char ch = (unsigned char)*t;
+                if (ch < 0x20) {
+                    if (n + 4 >= cap) ok = 0;
+                    else n += (size_t)snprintf(out + n, cap - n, "\\x%02x", ch);
+                    continue;
+                }
+                if (n + 3 >= cap) { ok = 0; break; }
+                if (ch == '"' || ch == '\\') out[n++] = '\\';
+                out[n++] = (char)ch;
+            }
+            if (n + 1 >= cap) { ok = 0; break; }
+            out[n++] = '"';
+        } else {
+            size_t len = strlen(e->text);
+            if (!len) return fail_at(w, e, key, "expected a value, got an empty scalar");
+            if (n + len >= cap) { ok = 0; break; }
+            memcpy(out + n, e->text, len);
+            n += len;
+        }
+    }
+    if (ok && c->kind == SN_SEQ) {
+        if (n + 1 >= cap) ok = 0;
+        else out[n++] = ']';
+    }
+    if (!ok || n >= cap) return fail_at(w, c, key, "value too long (at most %d characters of YAML)", (int)cap - 1);
+    out[n] = '\0';
+    return 0;
+}
+
+/* one swept key: a values list (grid, zip) or a range (random, lhs) */
+static int read_sweep_key(Walk *w, SweepKeyDef *k, const char *key, SNode *keynode, SNode *spec, SweepDesignKind design,
+                          const char *label) {
+    snprintf(k->key, sizeof k->key, "%s", key);
+    snprintf(k->values_file, sizeof k->values_file, "%s", spec ? spec->file : keynode->file);
+    k->line = keynode->key ? keynode->key_line : keynode->line;
+    k->col = keynode->key ? keynode->key_col : keynode->col;
+    if (strlen(key) >= sizeof k->key) return fail_at(w, keynode, label, "key too long");
+    if (!key[0] || key[0] == '.' || key[strlen(key) - 1] == '.' || strstr(key, ".."))
+        return fail_at(w, keynode, label, "expected a dotted scene key such as experiment.loads.weight.weight_kg, got '%.200s'", key);
+    if (!strncmp(key, "sweep", 5) && (key[5] == '\0' || key[5] == '.'))
+        return fail_at(w, keynode, label, "the sweep cannot vary sweep.* or output.* keys");
+    if (!strncmp(key, "output", 6) && (key[6] == '\0' || key[6] == '.'))
+        return fail_at(w, keynode, label, "the sweep cannot vary sweep.* or output.* keys");
+    SNode *values = spec, *range = NULL, *integer = NULL;
+    if (spec && spec->kind == SN_MAP) {
+        static const char *const allowed[] = {"values", "range", "integer"};
+        for (SNode *c = spec->child; c; c = c->next) {
+            int known = 0;
+            for (int i = 0; i < 3; i++) known |= !strcmp(c->key, allowed[i]);
+            if (!known) {
+                const char *sug = stree_suggest(c->key, allowed, 3);
+                char sub[600];
+                snprintf(sub, sizeof sub, "%s.%s", label, c->key);
+                if (sug) return fail_at(w, c, sub, "unknown key (did you mean '%s'?)", sug);
+                return fail_at(w, c, sub, "unknown key (expected values, range or integer)");
+            }
+        }
+        values = take(spec, "values");
+        range = take(spec, "range");
+        integer = take(spec, "integer");
+    }
+    int sampled = design == SWEEP_RANDOM || design == SWEEP_LHS;
+    if (sampled) {
+        if (!range)
+            return fail_at(w, spec ? spec : keynode, label, "a %s design needs range: [lo, hi] for every key",
+                           sweep_design_names[design]);
+        if (values) return fail_at(w, values, label, "a %s design samples its range: values are not used", sweep_design_names[design]);
+        if (range->kind != SN_SEQ || stree_count(range) != 2)
+            return fail_at(w, range, label, "range: expected [lo, hi], got %s", kind_name(range));
+        double v[2];
+        int i = 0;
+        for (SNode *c = range->child; c; c = c->next, i++) {
+            char *end = NULL;
+            errno = 0;
+            v[i] = c->kind == SN_SCALAR && !c->quoted ? strtod(c->text, &end) : NAN;
+            if (c->kind != SN_SCALAR || c->quoted || end == c->text || *end || errno == ERANGE || !isfinite(v[i]))
+                return fail_at(w, c, label, "range: expected a finite number, got %s", c->kind == SN_SCALAR ? c->text : kind_name(c));
+        }
+        if (!(v[0] < v[1])) return fail_at(w, range, label, "range: expected lo < hi, got [%.17g, %.17g]", v[0], v[1]);
+        k->has_range = 1;
+        k->lo = v[0];
+        k->hi = v[1];
+        if (integer) {
+            if (integer->kind != SN_SCALAR || (strcmp(integer->text, "true") && strcmp(integer->text, "false")))
+                return fail_at(w, integer, label, "integer: expected true or false");
+            k->integer = !strcmp(integer->text, "true");
+            if (k->integer && floor(k->hi) < ceil(k->lo))
+                return fail_at(w, range, label, "range: holds no whole number, but integer: true");
+        }
+        return 0;
+    }
+    if (range) return fail_at(w, range, label, "a %s design lists values: range is for random and lhs designs", sweep_design_names[design]);
+    if (integer) return fail_at(w, integer, label, "integer: is for random and lhs designs");
+    if (!values || values->kind != SN_SEQ || stree_count(values) < 1 || stree_count(values) > ELBOW_MAX_SWEEP_VALUES)
+        return fail_at(w, values ? values : keynode, label, "expected a list of 1 to %d values", ELBOW_MAX_SWEEP_VALUES);
+    int nv = stree_count(values);
+    k->values = calloc((size_t)nv, sizeof *k->values);
+    k->value_line = calloc((size_t)nv, sizeof *k->value_line);
+    k->value_col = calloc((size_t)nv, sizeof *k->value_col);
+    if (!k->values || !k->value_line || !k->value_col) return elbow_fail(w->err, ELBOW_EXIT_INTERNAL, "out of memory");
+    int i = 0;
+    for (SNode *c = values->child; c; c = c->next, i++) {
+        char vk[600];
+        snprintf(vk, sizeof vk, "%s[%d]", label, i);
+        if (sweep_value_text(w, c, vk, k->values[i], sizeof k->values[i])) return w->err->code;
+        k->value_line[i] = c->line;
+        k->value_col[i] = c->col;
+        k->nvalues = i + 1;
+    }
+    return 0;
+}
+
 static int read_sweep(Walk *w, ElbowModel *m, SNode *root) {
     SNode *n;
     if (get_map(w, root, "sweep", &n)) return w->err->code;
     if (!n) return 0;
     char saved[512];
     push(w, "sweep", saved, sizeof saved);
-    if (read_section(w, m, &scene_sweep_schema, n, &m->sweep)) return w->err->code;
-    SNode *v = take(n, "values");
-    if (!v || v->kind != SN_SEQ || stree_count(v) < 1 || stree_count(v) > ELBOW_MAX_SWEEP)
-        return fail_at(w, v ? v : n, "values", "expected a list of 1 to %d values", ELBOW_MAX_SWEEP);
-    int k = 0;
-    for (SNode *c = v->child; c; c = c->next, k++) {
-        char key[32];
-        snprintf(key, sizeof key, "values[%d]", k);
-        if (c->kind != SN_SCALAR || !valid_name(c->text))
-            return fail_at(w, c, key, "expected a plain value (letters, digits, '.', '-', '_'), got %s",
-                           c->kind == SN_SCALAR ? c->text : kind_name(c));
-        snprintf(m->sweep.values[k], sizeof m->sweep.values[k], "%s", c->text);
-        m->sweep.value_line[k] = c->line;
-        m->sweep.value_col[k] = c->col;
+    SweepDef *sw = &m->sweep;
+    if (read_section(w, m, &scene_sweep_schema, n, sw)) return w->err->code;
+    snprintf(sw->file, sizeof sw->file, "%s", n->file);
+    sw->line = n->key ? n->key_line : n->line;
+    sw->col = n->key ? n->key_col : n->col;
+    SNode *key = take(n, "key"), *values = take(n, "values"), *keys = take(n, "keys");
+    int sampled = sw->design == SWEEP_RANDOM || sw->design == SWEEP_LHS;
+    if (keys && (key || values))
+        return fail_at(w, key ? key : values, key ? "key" : "values", "give either key: with values: (one key) or keys:, not both (when an included file gives the other form, set its keys to null here)");
+    if (!keys && !key) return fail_at(w, n, "keys", "missing: the swept keys (keys: {scene.key: [values]}, or key: with values:)");
+    if (key) {
+        if (key->kind != SN_SCALAR) return fail_at(w, key, "key", "expected a dotted scene key, got %s", kind_name(key));
+        if (sampled) return fail_at(w, key, "key", "a %s design takes keys: with a range for each", sweep_design_names[sw->design]);
+        if (!values) return fail_at(w, key, "values", "missing: the list of values of %.200s", key->text);
+        sw->nkeys = 1;
+        sw->short_form = 1;
+        if (read_sweep_key(w, &sw->keys[0], key->text, key, values, sw->design, "values")) return w->err->code;
+    } else {
+        if (keys->kind != SN_MAP || !keys->child)
+            return fail_at(w, keys, "keys", "expected a mapping of dotted scene keys to their values or range, got %s", kind_name(keys));
+        if (stree_count(keys) > ELBOW_MAX_SWEEP_KEYS) return fail_at(w, keys, "keys", "too many keys (at most %d)", ELBOW_MAX_SWEEP_KEYS);
+        for (SNode *c = keys->child; c; c = c->next) {
+            for (int j = 0; j < sw->nkeys; j++)
+                if (!strcmp(sw->keys[j].key, c->key)) return fail_at(w, c, "keys", "key %.200s given twice", c->key);
+            char label[600];
+            snprintf(label, sizeof label, "keys.%.500s", c->key);
+            SweepKeyDef *k = &sw->keys[sw->nkeys++];
+            if (read_sweep_key(w, k, c->key, c, c, sw->design, label)) return w->err->code;
+        }
     }
-    snprintf(m->sweep.values_file, sizeof m->sweep.values_file, "%s", v->file);
-    m->sweep.nvalues = k;
+    /* a key swept twice through its parent (experiment.gravity and experiment.gravity.x)
+     * would make the later one win silently */
+    for (int i = 0; i < sw->nkeys; i++)
+        for (int j = 0; j < sw->nkeys; j++) {
+            size_t li = strlen(sw->keys[i].key);
+            if (i != j && !strncmp(sw->keys[i].key, sw->keys[j].key, li) && sw->keys[j].key[li] == '.')
+                return fail_at(w, keys, "keys", "%.200s is inside %.200s, which is also swept", sw->keys[j].key, sw->keys[i].key);
+        }
+    SNode *count = stree_get(n, "count");
+    if (sampled && !count) return fail_at(w, n, "count", "missing: a %s design needs count: (the number of runs)", sweep_design_names[sw->design]);
+    if (!sampled && count) return fail_at(w, count, "count", "count is for random and lhs designs (a %s design has one run per %s)",
+                                          sweep_design_names[sw->design], sw->design == SWEEP_GRID ? "combination" : "value");
+    if (!sampled && stree_get(n, "seed")) return fail_at(w, stree_get(n, "seed"), "seed", "seed is for random and lhs designs");
+    if (sw->design == SWEEP_ZIP)
+        for (int i = 1; i < sw->nkeys; i++)
+            if (sw->keys[i].nvalues != sw->keys[0].nvalues)
+                return fail_at(w, keys, "keys", "a zip design needs equally long lists: %.200s has %d values, %.200s %d",
+                               sw->keys[0].key, sw->keys[0].nvalues, sw->keys[i].key, sw->keys[i].nvalues);
+    if (sw->design == SWEEP_GRID) {
+        double runs = 1;
+        for (int i = 0; i < sw->nkeys; i++) runs *= sw->keys[i].nvalues;
+        if (runs > ELBOW_MAX_SWEEP_RUNS)
+            return fail_at(w, keys ? keys : values, keys ? "keys" : "values", "the grid has %.0f runs (at most %d)", runs, ELBOW_MAX_SWEEP_RUNS);
+    }
     pop(w, saved);
     return 0;
 }

@@ -18,6 +18,7 @@
 
 /* --- enum names: the only copy (model.h) --- */
 const char *const humeroulnar_names[HUMEROULNAR_COUNT] = {"ball_amotor", "hinge"};
+const char *const sweep_design_names[SWEEP_DESIGN_COUNT] = {"grid", "zip", "random", "lhs"};
 const char *const load_profile_names[LOAD_PROFILE_COUNT] = {"constant", "step", "ramp", "table"};
 const char *const coordinate_names[COORDINATE_COUNT] = {"flexion", "pronation"};
 const char *const camera_view_names[CAMERA_VIEW_COUNT] = {"front", "side", "top", "follow", "custom"};
@@ -295,11 +296,27 @@ SECTION(scene_render_schema, "render", render_keys, "offscreen frames (OSMesa)")
 
 /* ------------------------------------------------------------------ sweep --- */
 
-static const SchemaKey sweep_keys[] = {
-    STR(SweepDef, "key", key, "", REQ, "not sweep.* or output.*", "the dotted scene key to vary"),
-    CUSTOM("values", "", SCHEMA_CUSTOM, 0, 0, REQ, NULL, "required", "1 to 64 plain values", "one run per value, in a sub-folder each"),
+static const SchemaKey sweep_key_keys[] = {
+    CUSTOM("values", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "none", "list of 1 to 10000 values",
+           "grid/zip: the values (scalars or lists of scalars, as the key takes)"),
+    CUSTOMVEC("range", "key's", 2, 0, 0, "none", "random/lhs: [lo, hi], lo < hi, sampled uniformly"),
+    CUSTOM("integer", "", SCHEMA_BOOL, 0, 0, 0, NULL, "false", NULL, "random/lhs: round samples to whole numbers"),
 };
-SECTION(scene_sweep_schema, "sweep", sweep_keys, "a parameter sweep: the scene runs once per value");
+SECTION(scene_sweep_key_schema, "sweep.keys.<key>", sweep_key_keys,
+        "one swept key: a list of values (grid, zip), a range (random, lhs), or the list itself");
+
+static const SchemaKey sweep_keys[] = {
+    ENUM(SweepDef, "design", design, sweep_design_names, SWEEP_DESIGN_COUNT, SWEEP_GRID, 0,
+         "grid: every combination; zip: i-th values together; random: uniform samples; lhs: Latin hypercube"),
+    CUSTOM("keys", "", SCHEMA_CUSTOM, 0, 0, SCHEMA_NAMED, &scene_sweep_key_schema, "none",
+           "1 to 16 dotted scene keys (not sweep.* or output.*)",
+           "the swept keys in order (the first varies slowest in a grid), each a values list or {values|range}"),
+    CUSTOM("key", "", SCHEMA_STRING, 0, 0, 0, NULL, "none", "a dotted scene key", "one swept key (short form, with values)"),
+    CUSTOM("values", "", SCHEMA_CUSTOM, 0, 0, 0, NULL, "none", "list of 1 to 10000 values", "the values of `key` (short form)"),
+    INT(SweepDef, "count", count, "", 0, 1, ELBOW_MAX_SWEEP_RUNS, 0, "random/lhs: number of runs (required there)"),
+    INT(SweepDef, "seed", seed, "", 1, 0, 2147483647, 0, "random/lhs: seed of the generator (GSL mt19937): the same seed gives the same design"),
+};
+SECTION(scene_sweep_schema, "sweep", sweep_keys, "a design of runs: the scene runs once per row of design.csv (elbowsim sweep)");
 
 /* ------------------------------------------------------------------- root --- */
 

@@ -684,6 +684,17 @@ static SNode *copy_tree(const SNode *n, int siblings, LoadCtx *ctx, ElbowError *
     return head;
 }
 
+SNode *stree_copy(const SNode *n, ElbowError *err) {
+    LoadCtx *ctx = calloc(1, sizeof *ctx); /* only its node count is used */
+    if (!ctx) {
+        elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+        return NULL;
+    }
+    SNode *c = copy_tree(n, 0, ctx, err);
+    free(ctx);
+    return c;
+}
+
 /* ---------------------------------------------------------------------- includes --- */
 
 void stree_dir_of(const char *path, char *out, size_t n) {

@@ -47,6 +47,8 @@ int stree_set(SNode *root, const char *assignment, ElbowError *err);
 /* deep merge: mappings merge key by key, anything else in `src` replaces; consumes src */
 void stree_merge(SNode *dst, SNode *src);
 void stree_free(SNode *n);
+/* a deep copy of n (not of its siblings), positions kept; NULL on error */
+SNode *stree_copy(const SNode *n, ElbowError *err);
 
 /* child of a mapping by key (NULL if absent); does not mark it used */
 SNode *stree_get(const SNode *map, const char *key);

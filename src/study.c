@@ -499,7 +499,20 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
         return rc;
     }
     const SweepDef *sw = &top->sweep;
-    int ncases = sw->nvalues ? sw->nvalues : 1;
+    /* static optimisation tabulates a one-key list of values (a hold per value) */
+    if (sw->nkeys > 1 || (sw->nkeys == 1 && sw->keys[0].nvalues == 0)) {
+        rc = elbow_fail(err, ELBOW_EXIT_SCENE,
+                        "%s:%d:%d: sweep: static-opt solves one hold per value of a single listed key; this "
+                        "design has %d key%s%s (run each case with --set instead)",
+                        sw->file, sw->line, sw->col, sw->nkeys, sw->nkeys == 1 ? "" : "s",
+                        sw->nkeys == 1 ? " and a range" : "");
+        model_free(top);
+        free(top);
+        return rc;
+    }
+    const SweepKeyDef *sk = sw->nkeys ? &sw->keys[0] : NULL;
+    int nvalues = sk ? sk->nvalues : 0;
+    int ncases = nvalues ? nvalues : 1;
     RunFolder fold;
     rc = open_folder(top, "static_opt", o->force, &fold, err);
     if (rc) {
@@ -507,8 +520,8 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
         free(top);
         return rc;
     }
-    const char *leaf = strrchr(sw->key, '.');
-    leaf = leaf ? leaf + 1 : sw->key;
+    const char *leaf = sk ? strrchr(sk->key, '.') : NULL;
+    leaf = leaf ? leaf + 1 : sk ? sk->key : "";
     FILE *table = NULL;
     char tpath[ELBOW_PATH_MAX + 300];
     int reserves_total = 0;
@@ -519,8 +532,8 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
         int nov = 0;
         char set_value[400];
         for (int j = 0; j < o->noverrides && nov < 290; j++) ov[nov++] = o->overrides[j];
-        if (sw->nvalues) {
-            snprintf(set_value, sizeof set_value, "%s=%s", sw->key, sw->values[c]);
+        if (nvalues) {
+            snprintf(set_value, sizeof set_value, "%s=%s", sk->key, sk->values[c]);
             ov[nov++] = "sweep=null";
             ov[nov++] = set_value;
         }
@@ -534,9 +547,9 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
         frames_total += k.n;
         char sub[ELBOW_PATH_MAX + 300], label[96] = "";
         snprintf(sub, sizeof sub, "%s", fold.tmp_dir);
-        if (sw->nvalues) {
-            snprintf(sub, sizeof sub, "%s/%.60s_%.60s", fold.tmp_dir, leaf, sw->values[c]);
-            snprintf(label, sizeof label, "%.30s=%.30s ", leaf, sw->values[c]);
+        if (nvalues) {
+            snprintf(sub, sizeof sub, "%s/%.60s_%.60s", fold.tmp_dir, leaf, sk->values[c]);
+            snprintf(label, sizeof label, "%.30s=%.30s ", leaf, sk->values[c]);
             if (output_mkdir_p(sub)) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", sub, strerror(errno));
         }
         int used = 0;
@@ -548,7 +561,7 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
         }
         reserves_total += used;
         /* the table over the cases: the first frame of each (a hold) */
-        if (!rc && sw->nvalues) {
+        if (!rc && nvalues) {
             int n = m->nmuscles;
             if (!table) {
                 snprintf(tpath, sizeof tpath, "%s/sweep.csv", fold.tmp_dir);
@@ -568,7 +581,7 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
             }
             if (table) {
                 const SOFrame *f0 = &fr[0];
-                fprintf(table, "%s,%.6f,%.6f,%.9g,%.9g", sw->values[c], RAD2DEG(k.q[0][0]), RAD2DEG(k.q[1][0]), f0->tau[0],
+                fprintf(table, "%s,%.6f,%.6f,%.9g,%.9g", sk->values[c], RAD2DEG(k.q[0][0]), RAD2DEG(k.q[1][0]), f0->tau[0],
                         f0->tau[1]);
                 for (int j = 0; j < n; j++) fprintf(table, ",%.6f", f0->r.force[j]);
                 for (int j = 0; j < n; j++) fprintf(table, ",%.6f", f0->r.activation[j]);
@@ -578,7 +591,7 @@ int study_static_opt(const StudyOptions *o, ElbowError *err) {
             }
         }
         if (!o->quiet) {
-            if (sw->nvalues) printf("elbowsim: %s = %s:", sw->key, sw->values[c]);
+            if (nvalues) printf("elbowsim: %s = %s:", sk->key, sk->values[c]);
             else printf("elbowsim: static optimisation of %d frames:", k.n);
             printf(" flexion moment %.4g N m, cost %.4g, %.3f ms/frame%s\n", fr[0].tau[0], fr[0].r.cost, ms,
                    used ? " (reserves acted)" : "");
