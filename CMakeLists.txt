@@ -223,6 +223,10 @@ if(ELBOW_BUILD_TESTS)
     # both drive the CLI through frames and figures
     add_test(NAME test_cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:elbowsim>)
     add_test(NAME test_output COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_output.sh $<TARGET_FILE:elbowsim>)
+    # sweeps: designs, validation, resume, workers, the Slurm script run by hand, gather
+    add_test(NAME test_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep.sh $<TARGET_FILE:elbowsim>)
+    # the same on a real single-node Slurm (slurm-wlm + munge) started by the test
+    add_test(NAME test_slurm COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_slurm.sh $<TARGET_FILE:elbowsim>)
   else()
     add_test(NAME test_no_viz COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_no_viz.sh $<TARGET_FILE:elbowsim>
              ${ELBOW_WITH_RENDER} ${ELBOW_WITH_PLOT} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

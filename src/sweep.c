@@ -889,7 +889,7 @@ static int write_slurm(const SweepOptions *o, const SweepDesign *d, const char *
     fputs("set -u\ncd ", f);
     shq(f, cwd);
     fputs(" || exit 1\n", f);
-    fprintf(f, "first=$(( SLURM_ARRAY_TASK_ID * %d + 1 ))\nlast=$(( first + %d - 1 ))\nrc=0\n", chunk, chunk - 1);
+    fprintf(f, "first=$(( SLURM_ARRAY_TASK_ID * %d + 1 ))\nlast=$(( first + %d - 1 ))\nrc=0\n", chunk, chunk);
     fputs("for row in $(sed -n \"${first},${last}p\" ", f);
     shq(f, todo_path);
     fputs("); do\n  ", f);
