@@ -122,6 +122,7 @@ elbow_layer(elbow_app
   src/staticopt.c   # static optimisation: NLopt SLSQP per frame, reserve actuators
   src/study.c       # inverse-dynamics, static-opt and hold-loads commands: motion files, outputs
   src/sweep.c       # sweep designs, resumable sweep folders, local workers, Slurm job arrays
+  src/sweep_folder.c # a sweep folder on disk: row states, design.csv, sweep-status
   src/gather.c      # a sweep's table, series, figures and sensitivities
 )
 target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT PkgConfig::GSL)

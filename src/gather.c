@@ -14,7 +14,8 @@
 #include "output.h"
 #include "plot.h"
 #include "stree.h"
-#include "sweep.h"
+#include "model.h"
+#include "sweep_folder.h"
 
 #define GATHER_MAX_COLS 256
 
@@ -80,12 +81,12 @@ static FILE *open_tmp(const char *dir, const char *name, char *tmp, size_t cap, 
 }
 
 static int rename_into(FILE *f, const char *tmp, const char *dir, const char *name, ElbowError *err) {
-    if (output_fclose_checked(f, tmp, err)) {
+    char final[ELBOW_PATH_MAX + 100];
+    snprintf(final, sizeof final, "%s/%s", dir, name);
+    if (output_fclose_checked(f, final, err)) { /* named as the file it was to become */
         unlink(tmp);
         return err->code;
     }
-    char final[ELBOW_PATH_MAX + 100];
-    snprintf(final, sizeof final, "%s/%s", dir, name);
     if (rename(tmp, final) != 0) {
         int e = errno;
         unlink(tmp);

@@ -1,4 +1,5 @@
 /* elbowsim command line: a thin driver over run.c (no physics here). */
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -241,7 +242,22 @@ static int real_main(int argc, char **argv) {
             /* a sweep folder has sweep.csv; a run folder timeseries.csv */
             char sweep[4096];
             snprintf(sweep, sizeof sweep, "%s/sweep.csv", argv[2]);
-            if (stat(sweep, &st) == 0) rc = plot_sweep_files(argv[2], &made, &perr);
+            char design[4096];
+            snprintf(design, sizeof design, "%s/design.csv", argv[2]);
+            if (stat(design, &st) == 0) { /* a sweep folder: gathered anew, with its figures */
+                GatherOptions g = {0};
+                g.plots = 1;
+                g.quiet = 1;
+                g.every = 1;
+                rc = gather_sweep(argv[2], &g, &perr);
+                DIR *dd = rc ? NULL : opendir(argv[2]);
+                for (struct dirent *e; dd && (e = readdir(dd)) != NULL;) {
+                    size_t l = strlen(e->d_name);
+                    if (!strncmp(e->d_name, "sweep_", 6) && l > 4 && !strcmp(e->d_name + l - 4, ".png") && made.n < PLOT_MAX_FILES)
+                        snprintf(made.name[made.n++], sizeof made.name[0], "%s", e->d_name);
+                }
+                if (dd) closedir(dd);
+            } else if (stat(sweep, &st) == 0) rc = plot_sweep_files(argv[2], &made, &perr);
             else rc = plot_run_files(argv[2], &made, &perr);
         }
         if (rc) {

@@ -20,6 +20,7 @@
 #include "errors.h"
 #include "model.h"
 #include "run.h"
+#include "sweep_folder.h"
 
 /* the rows of a design */
 typedef struct {
@@ -68,26 +69,5 @@ int sweep_run(const SweepOptions *o, ElbowError *err);
 int sweep_run_index(const RunOptions *opt, long index, RunResult *res, ElbowError *err);
 /* 1 if the scene (with overrides) holds a sweep, 0 if not, -code on a scene error */
 int sweep_scene_has_sweep(const char *scene, const char *const *overrides, int noverrides, ElbowError *err);
-
-/* the state of each row of a sweep folder */
-typedef enum { SWEEP_ROW_MISSING = 0, SWEEP_ROW_DONE, SWEEP_ROW_FAILED, SWEEP_ROW_RUNNING } SweepRowState;
-/* classifies row folder `folder` of sweep folder `dir`; why (may be NULL) gets a failed
- * row's first error line or how a dead run was recognised */
-SweepRowState sweep_row_state(const char *dir, const char *folder, char *why, size_t cap);
-/* `elbowsim sweep-status <folder>`: counts done, failed, running and missing, lists failed
- * rows with their first error line */
-int sweep_status(const char *dir, FILE *out, ElbowError *err);
-
-/* reads <dir>/design.csv: the swept keys' names and, per row, the folder and the values'
- * text (allocated; free with sweep_table_free) */
-typedef struct {
-    int nkeys;
-    char **keys;     /* [nkeys] */
-    long nrows;
-    char **folder;   /* [nrows] */
-    char **value;    /* [nrows * nkeys] */
-} SweepTable;
-int sweep_table_read(const char *dir, SweepTable *t, ElbowError *err);
-void sweep_table_free(SweepTable *t);
 
 #endif

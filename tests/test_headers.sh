@@ -19,7 +19,7 @@ layer_of() { # layer number of a file name: 0 core, 1 io, 2 viz, 3 app
     errors.h|vec3.h|interrupt.[ch]|muscle.h|muscle_state.h|muscle_law.[ch]|muscle_law_class.h|law_*.[ch]|law_util.h|neuron.[ch]|wrap.[ch]|schema.[ch]|scene_schema.[ch]|mesh.h|mesh_data.c|massprops.[ch]|model.[ch]|path.[ch]|kinematics.[ch]|sim.[ch]|reactions.[ch]|joint_reactions.h|invdyn.[ch]) echo 0 ;;
     schema_read.[ch]|stree.[ch]|scene.[ch]|mesh.c|model_meshes.[ch]|output.[ch]) echo 1 ;;
     render.[ch]|render_off.c|plot.[ch]|plot_off.c) echo 2 ;;
-    run.[ch]|api.c|main.c|staticopt.[ch]|study.[ch]|sweep.[ch]|gather.[ch]) echo 3 ;;
+    run.[ch]|api.c|main.c|staticopt.[ch]|study.[ch]|sweep.[ch]|sweep_folder.[ch]|gather.[ch]) echo 3 ;;
     *) echo "" ;;
   esac
 }

@@ -180,9 +180,11 @@ if [ "$(id -u)" = 0 ] && mkdir -p "$root/small" && mount -t tmpfs -o size=200k t
   rm -rf "${mnt:?}"/*
   err=$("$elbowsim" run scenes/loads.yaml --quiet --allow-large --set "output.root=$mnt" --set experiment.duration=30 \
         --set output.record_every=1 2>&1); rc=$?
-  if [ "$rc" = 7 ] && [[ "$err" == *"$mnt/loads.failed/weight_kg_0.failed/timeseries.csv: write failed"* ]] &&
-     [[ "$err" != *".tmp-"* ]] && [ -f "$mnt/loads.failed/weight_kg_0.failed/timeseries.csv" ]; then
-    ok "sweep on a full disk: exit 7, the message names loads.failed/weight_kg_0.failed/timeseries.csv"
+  # (a sweep folder stays in place, resumable; the row that failed is weight_kg_0.failed, and
+  # the sweep stops there: the next rows would fail too)
+  if [ "$rc" = 7 ] && [[ "$err" == *"$mnt/loads/weight_kg_0.failed/timeseries.csv: write failed"* ]] &&
+     [[ "$err" != *".tmp-"* ]] && [[ "$err" == *"stopping at the output error"* ]] && [ -f "$mnt/loads/weight_kg_0.failed/timeseries.csv" ]; then
+    ok "sweep on a full disk: exit 7, stops, the message names loads/weight_kg_0.failed/timeseries.csv"
   else bad "sweep disk full: rc $rc: $err"; fi
   # a run that cannot fit is refused before it starts
   rm -rf "${mnt:?}"/*

@@ -345,12 +345,12 @@ static int same_fields(const SchemaSection *s, const void *a, const void *b, con
 /* every enum key of every section uses one of model.h's name arrays (no copies) */
 static int enum_arrays_are_shared(const SchemaSection *s) {
     const char *const *shared[] = {humeroulnar_names, load_profile_names, muscle_law_names, coordinate_names,
-                                   camera_view_names, wrap_kind_names};
+                                   camera_view_names, wrap_kind_names, sweep_design_names};
     for (int i = 0; i < s->nkeys; i++) {
         const SchemaKey *k = &s->keys[i];
         if (k->type == SCHEMA_ENUM) {
             int ok = 0;
-            for (int j = 0; j < 6; j++) ok |= k->values == shared[j];
+            for (int j = 0; j < 7; j++) ok |= k->values == shared[j];
             if (!ok) fprintf(stderr, "  %s.%s: its own enum array\n", s->name, k->name);
             if (!ok) return 0;
         }
