@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PACKAGES=(build-essential cmake pkg-config libode-dev libassimp-dev libfyaml-dev libpng-dev
-          libosmesa6-dev libplplot-dev plplot-driver-cairo libnlopt-dev libgsl-dev
+          libosmesa6-dev libplplot-dev plplot-driver-cairo libnlopt-dev libgsl-dev slurm-wlm munge
           python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas)
 
 missing=()

@@ -385,33 +385,71 @@ static char *sweep_meta_body(const SweepDesign *d, const char *scene) {
     return body;
 }
 
-/* makes <root>/<name>/ with design.csv (atomically: temporary folder, renamed), or checks an
- * existing one holds this design; --force replaces a sweep folder of another design */
-static int sweep_folder_prepare(const ElbowModel *m, const SweepDesign *d, const char *scene, int force, char *dir,
+/* what the rows share besides the design: the scene (its real path) and the --set overrides
+ * other than output.* (base.txt); a resumed sweep must have the same, or its rows would be
+ * runs of different experiments */
+static char *base_text(const char *scene, const char *const *overrides, int noverrides, size_t *len) {
+    char *text = NULL;
+    FILE *f = open_memstream(&text, len);
+    if (!f) return NULL;
+    char real[PATH_MAX];
+    fprintf(f, "scene: %s\n", realpath(scene, real) ? real : scene);
+    for (int i = 0; i < noverrides; i++)
+        if (strncmp(overrides[i], "output.", 7)) fprintf(f, "set: %s\n", overrides[i]);
+    if (fclose(f) != 0) {
+        free(text);
+        return NULL;
+    }
+    return text;
+}
+
+/* 1 if dir/name holds exactly text[0..len) */
+static int file_is(const char *dir, const char *name, const char *text, size_t len) {
+    char path[ELBOW_PATH_MAX + 40], *old = NULL;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    long n = sweep_read_file(path, &old);
+    int same = n == (long)len && !memcmp(old, text, len);
+    free(old);
+    return same;
+}
+
+static int write_new(const char *dir, const char *name, const char *text, size_t len, ElbowError *err) {
+    char path[ELBOW_PATH_MAX + 200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = output_fopen_new(path);
+    if (!f) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(errno));
+    fwrite(text, 1, len, f);
+    return output_fclose_checked(f, path, err);
+}
+
+/* makes <root>/<name>/ with design.csv and base.txt (atomically: a temporary folder, renamed),
+ * or checks an existing one holds this design and base; --force replaces a sweep folder of
+ * another design */
+static int sweep_folder_prepare(const ElbowModel *m, const SweepDesign *d, const RunOptions *opt, int force, char *dir,
                                 size_t cap, ElbowError *err) {
-    size_t len = 0;
+    size_t len = 0, blen = 0;
+    const char *scene = opt->scene_path;
     char *text = design_text(d, &len);
+    char *base = base_text(scene, opt->overrides, opt->noverrides, &blen);
     char *body = sweep_meta_body(d, scene);
-    if (!text || !body) {
+    if (!text || !body || !base) {
         free(text);
         free(body);
+        free(base);
         return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     }
     snprintf(dir, cap, "%s/%s", m->output.root, m->output.name);
     int rc = 0;
     struct stat st;
     if (lstat(dir, &st) == 0 && sweep_is_folder(dir)) {
-        char path[ELBOW_PATH_MAX + 40], *old = NULL;
-        snprintf(path, sizeof path, "%s/design.csv", dir);
-        long n = sweep_read_file(path, &old);
-        int same = n == (long)len && !memcmp(old, text, len);
-        free(old);
-        if (same && !force) goto done; /* resume */
+        int same = file_is(dir, "design.csv", text, len), same_base = file_is(dir, "base.txt", base, blen);
+        if (same && same_base && !force) goto done; /* resume */
         if (!force) {
             rc = elbow_fail(err, ELBOW_EXIT_OUTPUT,
-                            "%s holds a sweep of another design (%s): pass --force to replace it, or "
-                            "--set output.name=<other>",
-                            dir, n < 0 ? "it has no design.csv" : "its design.csv differs");
+                            "%s holds a sweep of %s: pass --force to replace it, or --set output.name=<other>", dir,
+                            !same ? "another design (its design.csv differs)"
+                                  : "the same design but another scene or other --set values (its base.txt differs: "
+                                    "resuming would mix different experiments)");
             goto done;
         }
     }
@@ -420,27 +458,15 @@ static int sweep_folder_prepare(const ElbowModel *m, const SweepDesign *d, const
         rc = err->code;
         goto done;
     }
-    char path[ELBOW_PATH_MAX + 200];
-    snprintf(path, sizeof path, "%s/design.csv", fold.tmp_dir);
-    FILE *f = output_fopen_new(path);
-    if (!f) {
-        rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(errno));
-        output_folder_abort(&fold);
-        goto done;
-    }
-    fwrite(text, 1, len, f);
-    if (output_fclose_checked(f, path, err) || output_write_metadata(fold.tmp_dir, "sweep", RUN_RUNNING, body, err)) {
+    if (write_new(fold.tmp_dir, "design.csv", text, len, err) || write_new(fold.tmp_dir, "base.txt", base, blen, err) ||
+        output_write_metadata(fold.tmp_dir, "sweep", RUN_RUNNING, body, err)) {
         rc = err->code;
         output_folder_abort(&fold);
         goto done;
     }
     if (output_folder_place(&fold, RUN_COMPLETE, force, err)) {
         /* another task of the same sweep may have made it first: fine if it holds this design */
-        char *old = NULL, p2[ELBOW_PATH_MAX + 40];
-        snprintf(p2, sizeof p2, "%s/design.csv", dir);
-        long n = sweep_is_folder(dir) ? sweep_read_file(p2, &old) : -1;
-        int same = n == (long)len && !memcmp(old, text, len);
-        free(old);
+        int same = sweep_is_folder(dir) && file_is(dir, "design.csv", text, len) && file_is(dir, "base.txt", base, blen);
         output_folder_abort(&fold);
         if (same) err->code = 0, err->msg[0] = '\0';
         else rc = err->code;
@@ -451,6 +477,7 @@ static int sweep_folder_prepare(const ElbowModel *m, const SweepDesign *d, const
 done:
     free(text);
     free(body);
+    free(base);
     return rc;
 }
 
@@ -526,7 +553,7 @@ int sweep_run_index(const RunOptions *opt, long index, RunResult *res, ElbowErro
     if (!rc && (index < 0 || index >= d.nruns))
         rc = elbow_fail(err, ELBOW_EXIT_USAGE, "--sweep-index %ld: the design of %s has rows 0 to %ld", index,
                         opt->scene_path, d.nruns - 1);
-    if (!rc) rc = sweep_folder_prepare(m, &d, opt->scene_path, 0, dir, sizeof dir, err);
+    if (!rc) rc = sweep_folder_prepare(m, &d, opt, 0, dir, sizeof dir, err);
     int skipped = 0;
     if (!rc) rc = run_row(opt, &d, dir, index, res, &skipped, err);
     if (!rc && skipped && !opt->quiet) printf("elbowsim: row %ld of %s is complete already\n", index, dir);
@@ -821,7 +848,7 @@ int sweep_run(const SweepOptions *o, ElbowError *err) {
     if (!rc) rc = sweep_check(o->run.scene_path, o->run.overrides, o->run.noverrides, m, err);
     if (!rc && run_interrupted()) rc = elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "interrupted by signal while checking the design");
     elbow_interrupt_set_loading(0);
-    if (!rc) rc = sweep_folder_prepare(m, &d, o->run.scene_path, o->run.force, dir, sizeof dir, err);
+    if (!rc) rc = sweep_folder_prepare(m, &d, &o->run, o->run.force, dir, sizeof dir, err);
     if (!rc) {
         todo = malloc((size_t)d.nruns * sizeof *todo);
         if (!todo) rc = elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");

@@ -4,7 +4,10 @@
  * A sweep folder <output.root>/<output.name>/ holds
  *   metadata.yaml   the marker (kind: sweep) and the design's description
  *   design.csv      one row per run: run, folder, then each swept key's value; written before
- *                   anything runs; a rerun with a different design is refused (unless --force)
+ *                   anything runs
+ *   base.txt        what the rows share: the scene's real path and the --set values (other
+ *                   than output.*); a rerun with a different design or base is refused (unless
+ *                   --force), so a resumed sweep never mixes experiments
  *   <folder>/       one ordinary run folder per row (<leaf>_<value> for a one-key design whose
  *                   values are plain names, else run_00000, run_00001, ...); a failed or
  *                   interrupted attempt is <folder>.failed / <folder>.interrupted

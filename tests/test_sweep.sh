@@ -138,22 +138,23 @@ out=$("$elbowsim" run "$g" --sweep-index 2 --set "output.root=$root/sl" 2>&1); r
 err=$("$elbowsim" run "$g" --sweep-index 6 --set "output.root=$root/sl" 2>&1); rc=$?
 [ "$rc" = 2 ] && [[ "$err" == *"rows 0 to 5"* ]] && ok "--sweep-index past the design: exit 2" || bad "sweep-index range: rc $rc: $err"
 
-# 6. an interrupted local sweep is resumable
-lg=$(scene long "keys:" "  $W: [0, 1, 2, 3]")
-"$elbowsim" sweep "$lg" --no-plots --jobs 2 --set "output.root=$root/i" --set experiment.duration=30 --set experiment.timestep=0.0002 > "$root/i.log" 2>&1 &
+# 6. an interrupted local sweep is resumable; a resume with other --set values is refused
+lg=$(scene long "keys:" "  experiment.initial.flexion_deg: [$(seq -s ', ' 40 2 118)]")
+"$elbowsim" sweep "$lg" --no-plots --jobs 2 --set "output.root=$root/i" --set experiment.duration=0.3 > "$root/i.log" 2>&1 &
 pid=$!
-for i in $(seq 1 400); do ls -d "$root"/i/long/.weight_kg_*.tmp-* >/dev/null 2>&1 && break; sleep 0.05; done
-sleep 0.5; kill -INT "$pid"; wait "$pid"; rc=$?
+for i in $(seq 1 600); do [ "$(ls -d "$root"/i/long/flexion_deg_* 2>/dev/null | wc -l)" -ge 3 ] && break; sleep 0.05; done
+kill -INT "$pid"; wait "$pid"; rc=$?
 st=$("$elbowsim" sweep-status "$root/i/long")
+done1=$(echo "$st" | sed -n 's/.*40 runs: \([0-9]*\) done.*/\1/p')
 if [ "$rc" = 130 ] && grep -q '^status: interrupted' "$root/i/long/metadata.yaml" && [[ "$st" == *"0 running"* ]] &&
-   [ -z "$(ls -d "$root"/i/long/.*.tmp-* 2>/dev/null)" ]; then
+   [ "${done1:-0}" -ge 3 ] && [ "${done1:-40}" -lt 40 ] && [ -z "$(ls -d "$root"/i/long/.*.tmp-* 2>/dev/null)" ]; then
   ok "SIGINT: exit 130, the sweep folder says interrupted, no run left running: $(echo "$st" | head -1)"
-else bad "interrupt: rc $rc: $(cat "$root/i.log") | $st"; fi
-out=$("$elbowsim" sweep "$lg" --no-plots --jobs 2 --set "output.root=$root/i" --set experiment.duration=0.05 2>&1); rc=$?
-[ "$rc" = 7 ] && [[ "$out" == *"another design"* ]] || true   # (the duration is not part of the design: same folder)
-out=$("$elbowsim" sweep "$lg" --no-plots --jobs 2 --set "output.root=$root/i" --set experiment.duration=0.05 2>&1); rc=$?
+else bad "interrupt: rc $rc: $(tail -3 "$root/i.log") | $st"; fi
+err=$("$elbowsim" sweep "$lg" --no-plots --set "output.root=$root/i" --set experiment.duration=0.2 2>&1); rc=$?
+[ "$rc" = 7 ] && [[ "$err" == *"base.txt differs"* ]] && ok "resuming with other --set values: exit 7 (the rows would mix experiments)" || bad "resume with other base: rc $rc: $err"
+out=$("$elbowsim" sweep "$lg" --no-plots --jobs 2 --set "output.root=$root/i" --set experiment.duration=0.3 2>&1); rc=$?
 st=$("$elbowsim" sweep-status "$root/i/long")
-[ "$rc" = 0 ] && [[ "$st" == *"4 done, 0 failed, 0 running, 0 missing"* ]] && grep -q '^status: complete' "$root/i/long/metadata.yaml" && ok "the interrupted sweep resumes to complete" || bad "resume after interrupt: rc $rc: $out | $st"
+[ "$rc" = 0 ] && [[ "$out" == *"$done1 done"* ]] && [[ "$st" == *"40 done, 0 failed, 0 running, 0 missing"* ]] && grep -q '^status: complete' "$root/i/long/metadata.yaml" && ok "the interrupted sweep resumes to complete, keeping the $done1 rows done before" || bad "resume after interrupt: rc $rc: $out | $st"
 
 # 7. figures: the response against each key and the tornado chart
 "$elbowsim" gather "$root/o/grid" --quiet

@@ -9,18 +9,18 @@ set -u
 cmd=${1:?start|stop}; D=${2:?folder}
 stop() {
   for p in slurmd slurmctld munged; do
-    [ -f "$D/$p.pid" ] && kill "$(cat "$D/$p.pid")" 2>/dev/null
+    [ -f "$D/$p.pid" ] && kill "$(cat "$D/$p.pid" 2>/dev/null)" 2>/dev/null
   done
   for i in $(seq 1 50); do
     alive=0
     for p in slurmd slurmctld munged; do
-      [ -f "$D/$p.pid" ] && kill -0 "$(cat "$D/$p.pid")" 2>/dev/null && alive=1
+      [ -f "$D/$p.pid" ] && kill -0 "$(cat "$D/$p.pid" 2>/dev/null)" 2>/dev/null && alive=1
     done
     [ $alive = 0 ] && break
     sleep 0.1
   done
   for p in slurmd slurmctld munged; do
-    [ -f "$D/$p.pid" ] && kill -9 "$(cat "$D/$p.pid")" 2>/dev/null; rm -f "$D/$p.pid"
+    [ -f "$D/$p.pid" ] && kill -9 "$(cat "$D/$p.pid" 2>/dev/null)" 2>/dev/null; rm -f "$D/$p.pid"
   done
   return 0
 }
