@@ -27,7 +27,7 @@ static void usage(FILE *f) {
             "       elbowsim static-opt <scene.yaml> [--motion FILE | --pose flexion=DEG,pronation=DEG] [--exponent P] [--cutoff HZ] [--set ...] [--force]\n"
             "       elbowsim sweep <scene.yaml> [--jobs N] [--slurm [--submit] [--slurm-opts 'OPTS'] [--chunk K] [--max-parallel M]]\n"
             "                      [--set ...] [--force] [--no-gather] [--no-plots] [--quiet]\n"
-            "       elbowsim run <scene.yaml> --sweep-index I   row I of the scene's sweep design (what a Slurm task runs)\n"
+            "       elbowsim run <scene.yaml> --sweep-index ROWS   rows (3, 0-9, 1,4,7-9) of the scene's sweep design (what workers and Slurm tasks run)\n"
             "       elbowsim sweep-status <sweep-folder>      done, failed, running and missing rows\n"
             "       elbowsim gather <sweep-folder> [--series COL,...] [--every N] [--response COL] [--no-plots]\n"
             "       elbowsim plot <run-folder>     remake the figures from a run's timeseries.csv\n"
@@ -278,7 +278,7 @@ static int real_main(int argc, char **argv) {
     const char *overrides[MAX_OVERRIDES];
     int noverrides = 0, force = 0, allow_large = 0, quiet = 0, coordinate = 0, frames = 0, video = 0, plots = 1;
     double step_deg = 10;
-    long sweep_index = -1;
+    const char *sweep_index = NULL;
     SweepOptions so = {0};
     so.jobs = 1;
     so.chunk = 1;
@@ -287,17 +287,24 @@ static int real_main(int argc, char **argv) {
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if ((!strcmp(cmd, "run") && !strcmp(a, "--sweep-index")) ||
-            (is_sweep && (!strcmp(a, "--jobs") || !strcmp(a, "--chunk") || !strcmp(a, "--max-parallel")))) {
+        if (!strcmp(cmd, "run") && !strcmp(a, "--sweep-index")) {
+            if (!v) {
+                fprintf(stderr, "elbowsim: --sweep-index takes design rows: 3, 0-9 or 1,4,7-9\n");
+                return ELBOW_EXIT_USAGE;
+            }
+            sweep_index = v;
+            i++;
+            continue;
+        }
+        if ((is_sweep && (!strcmp(a, "--jobs") || !strcmp(a, "--chunk") || !strcmp(a, "--max-parallel")))) {
             char *end;
             long n = v ? strtol(v, &end, 10) : -1;
-            long lo = strcmp(a, "--sweep-index") == 0 ? 0 : strcmp(a, "--max-parallel") == 0 ? 0 : 1;
+            long lo = strcmp(a, "--max-parallel") == 0 ? 0 : 1;
             if (!v || *end || n < lo || n > 10000000L) {
                 fprintf(stderr, "elbowsim: %s takes a whole number >= %ld, not '%s'\n", a, lo, v ? v : "");
                 return ELBOW_EXIT_USAGE;
             }
-            if (!strcmp(a, "--sweep-index")) sweep_index = n;
-            else if (!strcmp(a, "--jobs")) so.jobs = (int)(n > 1024 ? 1024 : n);
+            if (!strcmp(a, "--jobs")) so.jobs = (int)(n > 1024 ? 1024 : n);
             else if (!strcmp(a, "--chunk")) so.chunk = (int)n;
             else so.max_parallel = (int)n;
             i++;
@@ -411,7 +418,7 @@ static int real_main(int argc, char **argv) {
         return ELBOW_EXIT_USAGE;
     }
     int rc;
-    if (sweep_index >= 0) {
+    if (sweep_index) {
         rc = sweep_run_index(&opt, sweep_index, &res, &err);
     } else {
         /* a scene with a sweep: `run` runs its whole design, as `sweep` does */

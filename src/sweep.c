@@ -542,25 +542,91 @@ static int run_row(const RunOptions *opt, const SweepDesign *d, const char *dir,
     return rc;
 }
 
-int sweep_run_index(const RunOptions *opt, long index, RunResult *res, ElbowError *err) {
+/* parses "3", "0-9" and comma lists of them into rows (malloc'd); the count, or -1 */
+static long parse_rows(const char *list, long nruns, long **rows, char *bad, size_t cap) {
+    long n = 0, capn = 16;
+    *rows = malloc((size_t)capn * sizeof **rows);
+    const char *p = list;
+    while (*rows && *p) {
+        char *end;
+        errno = 0;
+        long a = strtol(p, &end, 10), b = a;
+        if (end == p || errno || a < 0) break;
+        p = end;
+        if (*p == '-') {
+            b = strtol(++p, &end, 10);
+            if (end == p || errno || b < a) break;
+            p = end;
+        }
+        if (b >= nruns) {
+            snprintf(bad, cap, "row %ld is past the design (rows 0 to %ld)", b, nruns - 1);
+            free(*rows);
+            *rows = NULL;
+            return -1;
+        }
+        for (long r = a; r <= b; r++) {
+            if (n == capn) {
+                long *grown = realloc(*rows, (size_t)(capn *= 2) * sizeof **rows);
+                if (!grown) {
+                    free(*rows);
+                    *rows = NULL;
+                    return -1;
+                }
+                *rows = grown;
+            }
+            (*rows)[n++] = r;
+        }
+        if (*p == ',') p++;
+        else if (*p) break;
+    }
+    if (!*rows || *p || n == 0) {
+        if (*rows) snprintf(bad, cap, "expected row numbers such as 3, 0-9 or 1,4,7-9, got '%.100s'", list);
+        free(*rows);
+        *rows = NULL;
+        return -1;
+    }
+    return n;
+}
+
+int sweep_run_index(const RunOptions *opt, const char *list, RunResult *res, ElbowError *err) {
     memset(res, 0, sizeof *res);
     ElbowModel *m = calloc(1, sizeof *m);
     if (!m) return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     SweepDesign d;
     memset(&d, 0, sizeof d);
+    long *rows = NULL, nrows = 0;
     int rc = load_design(opt, m, &d, err);
-    char dir[2 * ELBOW_PATH_MAX + 8];
-    if (!rc && (index < 0 || index >= d.nruns))
-        rc = elbow_fail(err, ELBOW_EXIT_USAGE, "--sweep-index %ld: the design of %s has rows 0 to %ld", index,
-                        opt->scene_path, d.nruns - 1);
+    char dir[2 * ELBOW_PATH_MAX + 8], bad[200] = "out of memory";
+    if (!rc && (nrows = parse_rows(list, d.nruns, &rows, bad, sizeof bad)) < 0)
+        rc = elbow_fail(err, ELBOW_EXIT_USAGE, "--sweep-index %.100s: %s (the design of %s)", list, bad, opt->scene_path);
     if (!rc) rc = sweep_folder_prepare(m, &d, opt, 0, dir, sizeof dir, err);
-    int skipped = 0;
-    if (!rc) rc = run_row(opt, &d, dir, index, res, &skipped, err);
-    if (!rc && skipped && !opt->quiet) printf("elbowsim: row %ld of %s is complete already\n", index, dir);
+    /* the rows in turn, in this process (one start-up for all of them); a failing row does
+     * not stop the others, an output error or a signal does */
+    int first_rc = rc;
+    for (long i = 0; !rc && i < nrows; i++) {
+        int skipped = 0;
+        ElbowError rerr = {0, ""};
+        RunResult r;
+        int rrc = run_row(opt, &d, dir, rows[i], &r, &skipped, &rerr);
+        if (!rrc && skipped && !opt->quiet) printf("elbowsim: row %ld of %s is complete already\n", rows[i], dir);
+        if (rrc) {
+            if (!first_rc) {
+                first_rc = rrc;
+                *err = rerr;
+            }
+            if (nrows > 1) fprintf(stderr, "elbowsim: row %ld failed: %s\n", rows[i], rerr.msg);
+            if (rrc == ELBOW_EXIT_INTERRUPTED || rrc == ELBOW_EXIT_OUTPUT) break;
+        }
+        if (run_interrupted()) {
+            if (!first_rc) first_rc = elbow_fail(err, ELBOW_EXIT_INTERRUPTED, "interrupted by signal after row %ld", rows[i]);
+            break;
+        }
+    }
+    free(rows);
     sweep_design_free(&d);
     model_free(m);
     free(m);
-    return rc;
+    return first_rc;
 }
 
 /* -------------------------------------------------------- local workers --- */
@@ -573,11 +639,17 @@ static int self_exe(char *out, size_t cap) {
     return 0;
 }
 
-static int spawn_row(const char *exe, const SweepOptions *o, long r, const char *log, pid_t *pid) {
+static int spawn_rows(const char *exe, const SweepOptions *o, const long *rows, long n, const char *log, pid_t *pid) {
     int nargs = 10 + 2 * o->run.noverrides;
     const char **argv = calloc((size_t)nargs, sizeof *argv);
-    char idx[32];
-    snprintf(idx, sizeof idx, "%ld", r);
+    char *idx = malloc((size_t)n * 12 + 1);
+    if (!argv || !idx) {
+        free(argv);
+        free(idx);
+        return ENOMEM;
+    }
+    size_t at = 0;
+    for (long i = 0; i < n; i++) at += (size_t)sprintf(idx + at, "%s%ld", i ? "," : "", rows[i]);
     int a = 0;
     argv[a++] = exe;
     argv[a++] = "run";
@@ -599,6 +671,7 @@ static int spawn_row(const char *exe, const SweepOptions *o, long r, const char 
     int e = posix_spawn(pid, exe, &fa, NULL, (char *const *)argv, environ);
     posix_spawn_file_actions_destroy(&fa);
     free(argv);
+    free(idx);
     return e;
 }
 
@@ -637,11 +710,16 @@ static int run_local(const SweepOptions *o, const SweepDesign *d, const char *di
     snprintf(logs, sizeof logs, "%s/logs", dir);
     if (mkdir(logs, 0777) != 0 && errno != EEXIST)
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", logs, strerror(errno));
+    /* each worker process runs a chunk of rows (one start-up per chunk): small enough that
+     * the workers finish together, large enough that start-up is shared */
+    long chunk = ntodo / ((long)o->jobs * 4);
+    chunk = chunk < 1 ? 1 : chunk > 100 ? 100 : chunk;
     pid_t *pids = calloc((size_t)o->jobs, sizeof *pids);
-    long *rows = calloc((size_t)o->jobs, sizeof *rows);
-    if (!pids || !rows) {
+    long *first = calloc((size_t)o->jobs, sizeof *first), *count = calloc((size_t)o->jobs, sizeof *count);
+    if (!pids || !first || !count) {
         free(pids);
-        free(rows);
+        free(first);
+        free(count);
         return elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
     }
     long next = 0, finished = 0;
@@ -651,16 +729,19 @@ static int run_local(const SweepOptions *o, const SweepDesign *d, const char *di
             int slot = 0;
             while (pids[slot]) slot++;
             char log[2 * ELBOW_PATH_MAX + 300];
+            long n = ntodo - next < chunk ? ntodo - next : chunk;
             sweep_design_folder(d, todo[next], folder, sizeof folder);
             snprintf(log, sizeof log, "%s/%s.log", logs, folder);
-            int e = spawn_row(exe, o, todo[next], log, &pids[slot]);
+            int e = spawn_rows(exe, o, todo + next, n, log, &pids[slot]);
             if (e) {
                 pids[slot] = 0;
                 if (!first_rc) first_rc = elbow_fail(err, ELBOW_EXIT_INTERNAL, "cannot start a worker: %s", strerror(e));
                 stop = 1;
                 break;
             }
-            rows[slot] = todo[next++];
+            first[slot] = next;
+            count[slot] = n;
+            next += n;
             running++;
         }
         if (running == 0) break;
@@ -682,36 +763,40 @@ static int run_local(const SweepOptions *o, const SweepDesign *d, const char *di
         if (slot == o->jobs) continue;
         pids[slot] = 0;
         running--;
-        finished++;
-        sweep_design_folder(d, rows[slot], folder, sizeof folder);
         int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-        if (code == 0) {
-            (*ndone)++;
-        } else if (code == ELBOW_EXIT_INTERRUPTED || run_interrupted()) {
-            stop = 1;
-        } else {
-            (*nfailed)++;
-            if (!first_rc) first_rc = code;
-            sweep_row_state(dir, folder, why, sizeof why);
-            fprintf(stderr, "elbowsim: sweep: row %ld (%s) failed (exit %d): %s\n", rows[slot], folder, code,
-                    why[0] ? why : "see its log");
-            if (code == ELBOW_EXIT_OUTPUT && !stop) {
-                fprintf(stderr, "elbowsim: sweep: stopping at the output error (rerun to resume)\n");
-                stop = 1;
+        if (code == ELBOW_EXIT_INTERRUPTED || run_interrupted()) stop = 1;
+        /* what each row of the chunk came to */
+        for (long i = first[slot]; i < first[slot] + count[slot]; i++) {
+            sweep_design_folder(d, todo[i], folder, sizeof folder);
+            SweepRowState st = sweep_row_state(dir, folder, why, sizeof why);
+            finished++;
+            if (st == SWEEP_ROW_DONE) {
+                (*ndone)++;
+            } else if (!stop || st == SWEEP_ROW_FAILED) {
+                if (st != SWEEP_ROW_FAILED && stop) continue;
+                (*nfailed)++;
+                if (!first_rc) first_rc = code ? code : ELBOW_EXIT_SIM_FAULT;
+                fprintf(stderr, "elbowsim: sweep: row %ld (%s) failed: %s\n", todo[i], folder,
+                        why[0] ? why : "see its log in logs/");
+            }
+            if (!o->run.quiet && (st == SWEEP_ROW_DONE || !stop)) {
+                printf("elbowsim: sweep: run %ld of %ld (%s) %s\n", finished, ntodo, folder,
+                       st == SWEEP_ROW_DONE ? "done" : "failed");
+                fflush(stdout);
             }
         }
-        if (!o->run.quiet) {
-            printf("elbowsim: sweep: run %ld of %ld (%s) %s\n", finished, ntodo, folder, code ? "failed" : "done");
-            fflush(stdout);
-        }
-        if (run_interrupted() && !stop) {
+        if (code == ELBOW_EXIT_OUTPUT && !stop) {
+            fprintf(stderr, "elbowsim: sweep: stopping at the output error (rerun to resume)\n");
             stop = 1;
+        }
+        if (run_interrupted() && !stop) stop = 1;
+        if (stop)
             for (int s = 0; s < o->jobs; s++)
                 if (pids[s]) kill(pids[s], SIGTERM);
-        }
     }
     free(pids);
-    free(rows);
+    free(first);
+    free(count);
     return first_rc;
 }
 
@@ -778,10 +863,11 @@ static int write_slurm(const SweepOptions *o, const SweepDesign *d, const char *
     fputs("set -u\ncd ", f);
     shq(f, cwd);
     fputs(" || exit 1\n", f);
-    fprintf(f, "first=$(( SLURM_ARRAY_TASK_ID * %d + 1 ))\nlast=$(( first + %d - 1 ))\nrc=0\n", chunk, chunk);
-    fputs("for row in $(sed -n \"${first},${last}p\" ", f);
+    fprintf(f, "first=$(( SLURM_ARRAY_TASK_ID * %d + 1 ))\nlast=$(( first + %d - 1 ))\n", chunk, chunk);
+    /* the task's rows in one process (one start-up for all of them) */
+    fputs("rows=$(sed -n \"${first},${last}p\" ", f);
     shq(f, todo_path);
-    fputs("); do\n  ", f);
+    fputs(" | paste -sd, -)\n[ -n \"$rows\" ] || exit 0\n", f);
     shq(f, exe);
     fputs(" run ", f);
     shq(f, scene);
@@ -789,10 +875,10 @@ static int write_slurm(const SweepOptions *o, const SweepDesign *d, const char *
         fputs(" --set ", f);
         shq(f, o->run.overrides[i]);
     }
-    fputs(" --sweep-index \"$row\" --quiet", f);
+    fputs(" --sweep-index \"$rows\" --quiet", f);
     if (!o->run.plots) fputs(" --no-plots", f);
     if (o->run.allow_large) fputs(" --allow-large", f);
-    fputs(" || rc=$?\ndone\nexit $rc\n", f);
+    fputs("\n", f);
     if (output_fclose_checked(f, tmp, err)) return err->code;
     if (chmod(tmp, 0755) != 0 || output_rename_noreplace(tmp, script) != 0) {
         int e = errno;

@@ -67,9 +67,11 @@ typedef struct {
 /* `elbowsim sweep` (and `elbowsim run` on a scene with a sweep): checks the design, makes or
  * resumes the sweep folder, runs what is left (or writes/submits the Slurm array), gathers */
 int sweep_run(const SweepOptions *o, ElbowError *err);
-/* `elbowsim run --sweep-index i`: row i of the scene's design into its folder under the sweep
- * folder (made if missing); a row already complete is left as it is (0) */
-int sweep_run_index(const RunOptions *opt, long index, RunResult *res, ElbowError *err);
+/* `elbowsim run --sweep-index LIST`: rows LIST ("3", "0-9", "1,4,7-9") of the scene's design,
+ * in turn in this process, each into its folder under the sweep folder (made if missing); a
+ * row already complete is left as it is. A failing row does not stop the others (an output
+ * error or a signal does); returns the first failure's code */
+int sweep_run_index(const RunOptions *opt, const char *list, RunResult *res, ElbowError *err);
 /* 1 if the scene (with overrides) holds a sweep, 0 if not, -code on a scene error */
 int sweep_scene_has_sweep(const char *scene, const char *const *overrides, int noverrides, ElbowError *err);
 

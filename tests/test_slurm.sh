@@ -65,14 +65,14 @@ echo "     (20 rows through Slurm, submit to all done: $(awk -v a="$t0" -v b="$t
 cat > "$root/kill.yaml" <<YAML
 include: $repo/scenes/loads.yaml
 experiment: {duration: 0.2, timestep: 0.0005}
-output: {record_every: 50}
+output: {record_every: 500}
 sweep:
   key: null
   values: null
   design: zip
   keys:
     experiment.loads.weight.weight_kg: [0, 1, 2]
-    experiment.duration: [0.2, 40, 0.2]
+    experiment.duration: [0.2, 300, 0.2]
 YAML
 "$elbowsim" sweep "$root/kill.yaml" --quiet --no-plots --slurm --submit --set "output.root=$root/k" || bad "submit kill design"
 d="$root/k/kill"

@@ -127,7 +127,7 @@ cmp -s "$root/o/grid/sweep.csv" "$root/j2/grid/sweep.csv" && ok "--jobs 2 gives 
 "$elbowsim" sweep "$g" --quiet --no-plots --slurm --chunk 4 --max-parallel 3 --slurm-opts "--partition=debug --time=00:05:00" --set "output.root=$root/sl"
 s="$root/sl/grid/slurm/array_000.sbatch"
 if [ -x "$s" ] && grep -q '^#SBATCH --array=0-1%3$' "$s" && grep -q '^#SBATCH --partition=debug$' "$s" && grep -q '^#SBATCH --time=00:05:00$' "$s" &&
-   grep -q -- '--sweep-index "$row"' "$s" && [ "$(wc -l < "$root/sl/grid/slurm/todo_000.txt")" = 6 ]; then
+   grep -q -- '--sweep-index "$rows"' "$s" && [ "$(wc -l < "$root/sl/grid/slurm/todo_000.txt")" = 6 ]; then
   ok "the job-array script: --array=0-1%3 for 6 rows in chunks of 4, options passed through"
 else bad "sbatch script: $(cat "$s" 2>/dev/null)"; fi
 for t in 0 1; do SLURM_ARRAY_TASK_ID=$t bash "$s" || bad "array task $t failed"; done
@@ -136,7 +136,7 @@ cmp -s "$root/o/grid/sweep.csv" "$root/sl/grid/sweep.csv" && ok "the array's tas
 out=$("$elbowsim" run "$g" --sweep-index 2 --set "output.root=$root/sl" 2>&1); rc=$?
 [ "$rc" = 0 ] && [[ "$out" == *"complete already"* ]] && ok "run --sweep-index on a complete row leaves it" || bad "sweep-index on done row: rc $rc: $out"
 err=$("$elbowsim" run "$g" --sweep-index 6 --set "output.root=$root/sl" 2>&1); rc=$?
-[ "$rc" = 2 ] && [[ "$err" == *"rows 0 to 5"* ]] && ok "--sweep-index past the design: exit 2" || bad "sweep-index range: rc $rc: $err"
+[ "$rc" = 2 ] && [[ "$err" == *"rows 0 to 5"* ]] && "$elbowsim" run "$g" --quiet --sweep-index 0-2,4 --set "output.root=$root/sl" && ok "--sweep-index past the design: exit 2" || bad "sweep-index range: rc $rc: $err"
 
 # 6. an interrupted local sweep is resumable; a resume with other --set values is refused
 lg=$(scene long "keys:" "  experiment.initial.flexion_deg: [$(seq -s ', ' 40 2 118)]")
