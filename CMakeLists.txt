@@ -16,7 +16,7 @@ pkg_check_modules(ASSIMP  REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FYAML   REQUIRED IMPORTED_TARGET libfyaml)
 pkg_check_modules(PNG     REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(NLOPT   REQUIRED IMPORTED_TARGET nlopt) # static optimisation (src/staticopt.c)
-pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # landmark fits (src/landmark_fit.c)
+pkg_check_modules(GSL     REQUIRED IMPORTED_TARGET gsl)   # landmark fits (src/landmark_fit.c), sweep designs and sensitivities
 pkg_check_modules(QHULL   REQUIRED IMPORTED_TARGET qhull_r) # convex hulls, reentrant Qhull (src/hull.c)
 option(ELBOW_WITH_HDF5 "timeseries.h5 output (output.format: [hdf5], src/output_hdf5.c)" ON)
 if(ELBOW_WITH_HDF5)
@@ -149,8 +149,11 @@ elbow_layer(elbow_app
   src/paper.c       # paper-report: the paper's section VI experiments against its statements
   src/register.c    # elbowsim register: a template model mapped onto the user's bones by landmark fits
   src/report.c      # the run report page: report.html of a run folder
+  src/sweep.c       # sweep designs, resumable sweep folders, local workers, Slurm job arrays
+  src/sweep_folder.c # a sweep folder on disk: row states, design.csv, sweep-status
+  src/gather.c      # a sweep's table, series, figures and sensitivities
 )
-target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT)
+target_link_libraries(elbow_app_obj PUBLIC elbow_io_obj elbow_viz_obj PkgConfig::NLOPT PkgConfig::GSL)
 
 # the layers as static libraries of their own (a program may link the core alone). Linking
 # an object library directly adds its objects; its dependencies pass only their usage
@@ -273,6 +276,10 @@ if(ELBOW_BUILD_TESTS)
     # both drive the CLI through frames and figures
     add_test(NAME test_cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_cli.sh $<TARGET_FILE:elbowsim>)
     add_test(NAME test_output COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_output.sh $<TARGET_FILE:elbowsim>)
+    # sweeps: designs, validation, resume, workers, the Slurm script run by hand, gather
+    add_test(NAME test_sweep COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_sweep.sh $<TARGET_FILE:elbowsim>)
+    # the same on a real single-node Slurm (slurm-wlm + munge) started by the test
+    add_test(NAME test_slurm COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_slurm.sh $<TARGET_FILE:elbowsim>)
   else()
     add_test(NAME test_no_viz COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_no_viz.sh $<TARGET_FILE:elbowsim>
              ${ELBOW_WITH_RENDER} ${ELBOW_WITH_PLOT} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -1,4 +1,5 @@
 /* elbowsim command line: a thin driver over run.c (no physics here). */
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,8 @@
 #include "run.h"
 #include "scene.h"
 #include "study.h"
+#include "gather.h"
+#include "sweep.h"
 
 #define MAX_OVERRIDES 256
 
@@ -50,6 +53,7 @@ static const CliOption run_opts[] = {
     {"--frames", NULL, NULL, "render PNG frames to <run folder>/frames/ (render.* keys set size, fps, camera)"},
     {"--video", NULL, NULL, "also assemble frames.mp4 with ffmpeg, if installed (implies --frames)"},
     OPT_NOPLOTS,
+    {"--sweep-index", NULL, "ROWS", "rows (3, 0-9, 1,4,7-9) of the scene's sweep design, into the sweep folder (what workers and Slurm tasks run)"},
     {"--format", NULL, "LIST", "time-series files, a comma list of csv, hdf5, sto (overrides output.format; figures need csv)"},
     {"--no-report", NULL, NULL, "skip report.html (made by default in the run folder)"},
     {"--allow-large", NULL, NULL, "run even if the estimated output is larger than the free disk space"},
@@ -94,6 +98,30 @@ static const CliOption paper_report_opts[] = {
     {"--scenes", NULL, "DIR", "the folder holding biceps_impulse.yaml, pronation.yaml, combined.yaml and paper_geometry/ (default scenes)"},
     OPT_HELP,
 };
+static const CliOption sweep_opts[] = {
+    OPT_SET,
+    {"--jobs", NULL, "N", "local worker processes, each running a chunk of rows (default 1: every row in this process)"},
+    {"--slurm", NULL, NULL, "write a Slurm job array (slurm/array_NNN.sbatch) for the rows left, instead of running them"},
+    {"--submit", NULL, NULL, "with --slurm: submit it with sbatch"},
+    {"--slurm-opts", NULL, "'OPTS'", "with --slurm: #SBATCH options, e.g. '--partition=short --time=00:10:00 --mem=1G'"},
+    {"--chunk", NULL, "K", "with --slurm: rows per array task (default 1)"},
+    {"--max-parallel", NULL, "M", "with --slurm: at most M array tasks at once (%M)"},
+    {"--no-gather", NULL, NULL, "do not build sweep.csv and its figures at the end"},
+    OPT_FORCE,
+    OPT_QUIET,
+    OPT_NOPLOTS,
+    {"--allow-large", NULL, NULL, "run even if a row's estimated output is larger than the free disk space"},
+    OPT_HELP,
+};
+static const CliOption sweep_status_opts[] = {OPT_HELP};
+static const CliOption gather_opts[] = {
+    {"--series", NULL, "COL,...", "also sweep_series.csv: these timeseries.csv columns of every done run"},
+    {"--every", NULL, "N", "with --series: every N-th row (default 1)"},
+    {"--response", NULL, "COL", "the tornado chart's response column of sweep.csv (default final_flexion_deg)"},
+    OPT_NOPLOTS,
+    OPT_QUIET,
+    OPT_HELP,
+};
 static const CliOption plot_opts[] = {OPT_QUIET, OPT_HELP};
 static const CliOption report_opts[] = {OPT_QUIET, OPT_HELP};
 static const CliOption schema_opts[] = {{"--markdown", NULL, NULL, "a markdown table (the README's scene reference) instead of text"}, OPT_HELP};
@@ -130,6 +158,19 @@ static const CliCommand commands[] = {
      "Muscle activations minimising sum a^P for the moments of a motion; without --motion or --pose: the scene's\n"
      "initial pose (a sweep: one case per value).",
      staticopt_opts, N_OPTS(staticopt_opts)},
+    {"sweep", "<scene.yaml> [options]", "run a scene's sweep design locally or as a Slurm job array (resumable)",
+     "Run the scene's sweep: design (grid, zip, random, lhs): design.csv first, then one run folder per row under\n"
+     "<output.root>/<output.name>/, then sweep.csv and its figures. Rerunning the same command resumes: only the\n"
+     "rows that are missing, failed or interrupted run again.",
+     sweep_opts, N_OPTS(sweep_opts)},
+    {"sweep-status", "<sweep-folder>", "a sweep's rows: done, failed, running, missing",
+     "Count a sweep folder's rows that are done, failed, running and missing; list the failed ones with their\n"
+     "first error line.",
+     sweep_status_opts, N_OPTS(sweep_status_opts)},
+    {"gather", "<sweep-folder> [options]", "a sweep's table (sweep.csv), series, figures and sensitivities",
+     "Build sweep.csv (one row per design row: its values, status and summary measures), the figures against\n"
+     "each key, a tornado chart and sensitivity.csv (standardised regression coefficients).",
+     gather_opts, N_OPTS(gather_opts)},
     {"plot", "<run-folder>", "remake a run's figures from its CSV", "Remake the figures of a run (or a sweep) from its timeseries.csv (sweep.csv).", plot_opts,
      N_OPTS(plot_opts)},
     {"report", "<run-folder>", "write a run folder's report.html",
@@ -301,6 +342,49 @@ static int format_set_from_list(const char *list, char *out, size_t cap) {
     return 0;
 }
 
+static int sweep_folder_main(const char *cmd, int argc, char **argv) {
+    const char *dir = NULL;
+    GatherOptions g = {0};
+    g.plots = 1;
+    g.every = 1;
+    int is_gather = !strcmp(cmd, "gather");
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (is_gather && !strcmp(a, "--series") && v) {
+            g.series = v, i++;
+        } else if (is_gather && !strcmp(a, "--response") && v) {
+            g.response = v, i++;
+        } else if (is_gather && !strcmp(a, "--every") && v) {
+            char *end;
+            long n = strtol(v, &end, 10);
+            if (*end || n < 1 || n > 1000000000L) {
+                fprintf(stderr, "elbowsim: --every takes a whole number >= 1, not '%s'\n", v);
+                return ELBOW_EXIT_USAGE;
+            }
+            g.every = (int)n, i++;
+        } else if (is_gather && !strcmp(a, "--no-plots")) {
+            g.plots = 0;
+        } else if (is_gather && (!strcmp(a, "--quiet") || !strcmp(a, "-q"))) {
+            g.quiet = 1;
+        } else if (a[0] == '-' || dir) {
+            fprintf(stderr, "elbowsim: %s: unexpected argument '%s'\n", cmd, a);
+            usage(stderr);
+            return ELBOW_EXIT_USAGE;
+        } else {
+            dir = a;
+        }
+    }
+    if (!dir) {
+        fprintf(stderr, "elbowsim: %s needs a sweep folder\n", cmd);
+        return ELBOW_EXIT_USAGE;
+    }
+    ElbowError err = {0, ""};
+    run_install_signal_handlers();
+    int rc = is_gather ? gather_sweep(dir, &g, &err) : sweep_status(dir, stdout, &err);
+    if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
+    return rc;
+}
+
 /* report <run-folder> [--quiet] */
 static int report_main(int argc, char **argv) {
     const char *dir = NULL;
@@ -419,6 +503,7 @@ static int real_main(int argc, char **argv) {
     int orc = check_options(command, argc, argv);
     if (orc >= 0) return orc;
     if (!strcmp(cmd, "report")) return report_main(argc, argv);
+    if (!strcmp(cmd, "sweep-status") || !strcmp(cmd, "gather")) return sweep_folder_main(cmd, argc, argv);
     if (!strcmp(cmd, "register")) return register_main(argc, argv);
     if (!strcmp(cmd, "paper-report")) {
         const char *dir = "scenes";
@@ -482,7 +567,22 @@ static int real_main(int argc, char **argv) {
             /* a sweep folder has sweep.csv; a run folder timeseries.csv */
             char sweep[4096];
             snprintf(sweep, sizeof sweep, "%s/sweep.csv", argv[2]);
-            if (stat(sweep, &st) == 0) rc = plot_sweep_files(argv[2], &made, &perr);
+            char design[4096];
+            snprintf(design, sizeof design, "%s/design.csv", argv[2]);
+            if (stat(design, &st) == 0) { /* a sweep folder: gathered anew, with its figures */
+                GatherOptions g = {0};
+                g.plots = 1;
+                g.quiet = 1;
+                g.every = 1;
+                rc = gather_sweep(argv[2], &g, &perr);
+                DIR *dd = rc ? NULL : opendir(argv[2]);
+                for (struct dirent *e; dd && (e = readdir(dd)) != NULL;) {
+                    size_t l = strlen(e->d_name);
+                    if (!strncmp(e->d_name, "sweep_", 6) && l > 4 && !strcmp(e->d_name + l - 4, ".png") && made.n < PLOT_MAX_FILES)
+                        snprintf(made.name[made.n++], sizeof made.name[0], "%s", e->d_name);
+                }
+                if (dd) closedir(dd);
+            } else if (stat(sweep, &st) == 0) rc = plot_sweep_files(argv[2], &made, &perr);
             else rc = plot_run_files(argv[2], &made, &perr);
         }
         if (rc) {
@@ -501,8 +601,44 @@ static int real_main(int argc, char **argv) {
     int report = 1, units_cm = 0;
     const char *format = NULL, *pose = NULL;
     double step_deg = 10;
+    const char *sweep_index = NULL;
+    SweepOptions so = {0};
+    so.jobs = 1;
+    so.chunk = 1;
+    so.gather = 1;
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--sweep-index") && v) {
+            sweep_index = v;
+            i++;
+            continue;
+        }
+        if ((!strcmp(a, "--jobs") || !strcmp(a, "--chunk") || !strcmp(a, "--max-parallel")) && v) {
+            char *end;
+            long n = strtol(v, &end, 10);
+            long lo = strcmp(a, "--max-parallel") == 0 ? 0 : 1;
+            if (*end || n < lo || n > 10000000L) {
+                fprintf(stderr, "elbowsim: %s takes a whole number >= %ld, not '%s'\n", a, lo, v);
+                return ELBOW_EXIT_USAGE;
+            }
+            if (!strcmp(a, "--jobs")) so.jobs = (int)(n > 1024 ? 1024 : n);
+            else if (!strcmp(a, "--chunk")) so.chunk = (int)n;
+            else so.max_parallel = (int)n;
+            i++;
+            continue;
+        }
+        if (!strcmp(a, "--slurm") || !strcmp(a, "--submit") || !strcmp(a, "--no-gather")) {
+            if (!strcmp(a, "--slurm")) so.slurm = 1;
+            else if (!strcmp(a, "--submit")) so.submit = 1;
+            else so.gather = 0;
+            continue;
+        }
+        if (!strcmp(a, "--slurm-opts") && v) {
+            so.slurm_opts = v;
+            i++;
+            continue;
+        }
         if (!strcmp(a, "--set") || !strncmp(a, "--set=", 6)) {
             const char *v = a[5] == '=' ? a + 6 : (i + 1 < argc ? argv[++i] : NULL);
             if (!v) {
@@ -602,7 +738,7 @@ static int real_main(int argc, char **argv) {
         ElbowModel *m = calloc(1, sizeof *m);
         if (!m) return ELBOW_EXIT_INTERNAL;
         int rc = run_load_model(scene, overrides, noverrides, m, &err);
-        if (!rc) rc = run_check_sweep(scene, overrides, noverrides, m, &err); /* as `run` checks them */
+        if (!rc) rc = sweep_check(scene, overrides, noverrides, m, &err); /* as `sweep` checks them */
         if (rc) fprintf(stderr, "elbowsim: error: %s\n", err.msg);
         else if (!quiet) {
             for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "elbowsim: warning: %s\n", m->warnings[i]);
@@ -620,7 +756,29 @@ static int real_main(int argc, char **argv) {
     run_install_signal_handlers();
     RunOptions opt = {scene, overrides, noverrides, force, quiet, 1, frames, video, plots, allow_large, report, NULL, 0};
     RunResult res;
-    int rc = run_scene(&opt, &res, &err);
+    memset(&res, 0, sizeof res);
+    if (so.submit && !so.slurm) {
+        fprintf(stderr, "elbowsim: --submit goes with --slurm\n");
+        return ELBOW_EXIT_USAGE;
+    }
+    int rc, is_sweep = !strcmp(cmd, "sweep");
+    if (sweep_index) {
+        opt.report = 0; /* a row of a sweep: the sweep folder gets the report */
+        rc = sweep_run_index(&opt, sweep_index, &res, &err);
+        res.out_dir[0] = '\0';
+    } else {
+        /* a scene with a sweep: `run` runs its whole design, as `sweep` does */
+        int has = sweep_scene_has_sweep(scene, overrides, noverrides, &err);
+        if (has < 0) {
+            rc = -has;
+        } else if (has || is_sweep) {
+            so.run = opt;
+            so.run.report = 0;
+            rc = sweep_run(&so, &err);
+        } else {
+            rc = run_scene(&opt, &res, &err);
+        }
+    }
     /* the report page of the placed folder (derived from its files: a failure is a warning) */
     if (!rc && report && res.out_dir[0]) {
         ElbowError rerr = {0, ""};

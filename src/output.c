@@ -309,6 +309,12 @@ int output_folder_open(RunFolder *d, const char *root, const char *name, const c
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create: %s", path, strerror(e));
     }
     fputs(head, f);
+    /* who is writing it: sweep-status tells a live run from one whose process died */
+    char host[256] = "";
+    if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+    fputs("host: ", f);
+    yaml_write_quoted(f, host);
+    fprintf(f, "\npid: %ld\n", (long)getpid());
     if (output_fclose_checked(f, path, err)) {
         unlink(path);
         rmdir(d->tmp_dir);
@@ -874,6 +880,7 @@ int output_finish(RunOutput *o, const ElbowModel *m, const SimState *s, const Ru
     fprintf(f, "  segments:    # mass / de Leva 1996 expectation for body_mass_kg %.6g\n", m->checks.body_mass);
     for (int k = 0; k < nseg; k++) fprintf(f, "    %s: {mass_kg: %.6g, ratio: %.3g}\n", seg[k].name, seg[k].mass, seg[k].ratio);
     fprintf(f, "  warnings: %d\n", m->nwarnings);
+    if (sum->summary_yaml) fputs(sum->summary_yaml, f);
     fprintf(f, "files:\n");
     if (o->formats & (1u << OUTPUT_FORMAT_CSV)) fprintf(f, "  timeseries: timeseries.csv\n");
     if (o->formats & (1u << OUTPUT_FORMAT_HDF5)) fprintf(f, "  timeseries_hdf5: timeseries.h5\n");
