@@ -183,6 +183,37 @@ static int test_physio_posture_balances_weight(void) {
     return 0;
 }
 
+/* the physio scene's posture is a stable equilibrium, not a neutral one: a 0.3 s biceps kick
+ * (the 27 nA impulse cut off at 1.3 s, which lifts the forearm by about 0.6 deg) must die out,
+ * the forearm back within 0.1 deg of its rest angle at 24 s. A force-controlled posture whose
+ * moment does not fall as the forearm rises fails this: on the wrapped brachialis path with
+ * its length-tension rest length at the 90 deg pose it drifts on to 101.2 deg. */
+static int test_physio_posture_is_stable(void) {
+    const char *sets[] = {"experiment.stimuli.biceps_radius_27nA.end=1.3", "experiment.stimuli.biceps_ulna_27nA.end=1.3"};
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/biceps_impulse_physio.yaml", sets, 2, m, &err) == 0);
+    SimState *s = sim_create(m, &err);
+    ENSURE(s);
+    double q_rest = NAN, q_kick = 0;
+    long n = (long)llround(m->experiment.duration / m->experiment.timestep);
+    for (long k = 0; k < n; k++) {
+        ENSURE(sim_step(s) == 0);
+        double q = RAD2DEG(s->flexion);
+        if (s->time <= 1.0 + 1e-9) q_rest = q;
+        q_kick = fmax(q_kick, q);
+    }
+    double q_end = RAD2DEG(s->flexion);
+    printf("  kick: rest %.3f deg, highest %.3f deg, at %.0f s %.3f deg\n", q_rest, q_kick, m->experiment.duration, q_end);
+    ENSURE(q_kick - q_rest > 0.3); /* the kick moved it */
+    ENSURE(fabs(q_end - q_rest) < 0.1);
+    sim_destroy(s);
+    model_free(m);
+    free(m);
+    return 0;
+}
+
 /* scenes/biceps_impulse_physio.yaml: the paper's impulse under gravity on the real forearm.
  * The paper's qualitative result in numbers (q = flexion; rise = q(6 s) - 90 deg):
  *   holds 90 deg at rest:  |q - 90| < 0.1 deg while only the postural current acts (0-1 s);
@@ -242,4 +273,4 @@ static int test_physio_impulse(void) {
 }
 
 TEST_MAIN(test_criteria_agree_or_are_listed, test_paper_geometry_moment_arms, test_pronation_return_time_constant,
-          test_physio_posture_balances_weight, test_physio_impulse)
+          test_physio_posture_balances_weight, test_physio_posture_is_stable, test_physio_impulse)
