@@ -11,7 +11,7 @@
 # the forearm's roll under gravity (it rolls onto the -85 deg stop).
 #
 # Posture. At 90 deg the forearm's weight pulls 2.9 N m about the elbow. A postural current of
-# 47.73 nA on the brachialis neuron holds it (found by bisection: the current at which the
+# 47.78 nA on the brachialis neuron holds it (found by bisection: the current at which the
 # flexion lock's moment vanishes at 90 deg): V = -52.27 mV, the brachialis at 93 N on its
 # 3.13 cm moment arm. The brachioradialis gets none: it supinates the forearm. Nor do the
 # biceps: on the sigmoid's tail 27 nA multiplies the active force by exp(0.150 x 27) = 57, so
@@ -61,7 +61,7 @@ experiment:
   initial: {flexion_deg: 90, pronation_deg: 0, settled: true}
   lock: {pronation_deg: 0}
   stimuli:
-    brachialis_posture: {neuron: brachialis_mn, amplitude_nA: 47.73, start: 0}
+    brachialis_posture: {neuron: brachialis_mn, amplitude_nA: 47.78, start: 0}
     biceps_radius_27nA: {neuron: biceps_radius_mn, amplitude_nA: 27, start: 1, end: 6}
     biceps_ulna_27nA: {neuron: biceps_ulna_mn, amplitude_nA: 27, start: 1, end: 6}
 output:

@@ -124,7 +124,7 @@ model:
       neuron: brachialis_mn
       path:
         - {body: humerus, point: [0.006, 0.117, 0.005]}
-        - {body: ulna, point: [0.001, -0.032, -0.008]}
+        - {body: ulna, point: [0.0015, -0.0321, -0.0075]}
       wrap:                     # the belly over the anterior distal humerus and joint capsule (issue 13)
         - {body: humerus, center: [0.0, 0.0, 0.0], axis: [0, 0, 1], radius: 0.014, after_point: 0, side: -1}
     triceps:                    # posterior humerus -> olecranon, over the distal humerus

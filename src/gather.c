@@ -12,6 +12,7 @@
 
 #include "interrupt.h"
 #include "output.h"
+#include "output_hdf5.h"
 #include "plot.h"
 #include "stree.h"
 #include "model.h"
@@ -348,6 +349,95 @@ static int gather_figures(const char *dir, const SweepTable *t, const Columns *c
     return rc;
 }
 
+/* sweep.h5 (when this build has HDF5): /table, the numbers of sweep.csv (every key and measure
+ * column; a value that is not a number is NaN), /status (0 missing, 1 done, 2 failed, 3 running)
+ * and, with series, /series (sweep_series.csv's numbers); the same doubles as the CSV text */
+static int gather_hdf5(const char *dir, const SweepTable *t, const Columns *cols, char **table, const SweepRowState *st,
+                       int with_series, ElbowError *err) {
+    long n = t->nrows;
+    int nc = t->nkeys + cols->n;
+    double *data = malloc(((size_t)n + 1) * (size_t)nc * sizeof *data), *status = malloc(((size_t)n + 1) * sizeof *status);
+    const char **names = calloc((size_t)nc + 1, sizeof *names);
+    int rc = (!data || !status || !names) ? elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory") : 0;
+    for (int k = 0; !rc && k < t->nkeys; k++) names[k] = t->keys[k];
+    for (int c = 0; !rc && c < cols->n; c++) names[t->nkeys + c] = cols->name[c];
+    for (long r = 0; !rc && r < n; r++) {
+        for (int k = 0; k < t->nkeys; k++) data[r * nc + k] = number(t->value[r * t->nkeys + k]);
+        for (int c = 0; c < cols->n; c++) data[r * nc + t->nkeys + c] = number(table[r * cols->n + c]);
+        status[r] = (double)st[r];
+    }
+    /* the series, read back from the CSV just written */
+    double *ser = NULL;
+    long nser = 0;
+    int scols = 0;
+    char **snames = NULL;
+    if (!rc && with_series) {
+        char path[ELBOW_PATH_MAX + 100];
+        snprintf(path, sizeof path, "%s/sweep_series.csv", dir);
+        FILE *f = fopen(path, "r");
+        char *line = NULL;
+        size_t cap = 0;
+        long capn = 0;
+        if (!f) rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot read: %s", path, strerror(errno));
+        while (!rc && getline(&line, &cap, f) > 0) {
+            line[strcspn(line, "\r\n")] = '\0';
+            if (!snames) {
+                snames = calloc(strlen(line) + 2, sizeof *snames);
+                if (!snames) break;
+                for (char *sv = NULL, *tok = strtok_r(line, ",", &sv); tok; tok = strtok_r(NULL, ",", &sv))
+                    snames[scols++] = strdup(tok);
+                continue;
+            }
+            if ((nser + 1) * scols > capn) {
+                capn = capn ? 2 * capn : 4096 * scols;
+                double *g = realloc(ser, (size_t)capn * sizeof *g);
+                if (!g) {
+                    rc = elbow_fail(err, ELBOW_EXIT_INTERNAL, "out of memory");
+                    break;
+                }
+                ser = g;
+            }
+            int c = 0;
+            for (char *p = line, *e; c < scols; c++) {
+                ser[nser * scols + c] = *p && *p != ',' ? strtod(p, &e) : NAN;
+                p = strchr(p, ',');
+                if (!p) {
+                    for (c++; c < scols; c++) ser[nser * scols + c] = NAN;
+                    break;
+                }
+                p++;
+                (void)e;
+            }
+            nser++;
+        }
+        free(line);
+        if (f) fclose(f);
+    }
+    if (!rc) {
+        OutputH5Table tabs[3] = {
+            {"table", n, nc, data, names, "sweep.csv's key and measure columns; NaN where a row has no number"},
+            {"status", n, 1, status, (const char *const[]){"status"}, "0 missing, 1 done, 2 failed, 3 running"},
+            {"series", nser, scols, ser, (const char *const *)snames, "sweep_series.csv: run, time_s and the chosen columns"},
+        };
+        char tmp[ELBOW_PATH_MAX + 100], final[ELBOW_PATH_MAX + 100];
+        snprintf(tmp, sizeof tmp, "%s/.sweep.h5.tmp-%ld", dir, (long)getpid());
+        snprintf(final, sizeof final, "%s/sweep.h5", dir);
+        unlink(tmp);
+        rc = output_h5_write_tables(tmp, "elbowsim-sweep 1", tabs, with_series && snames ? 3 : 2, err);
+        if (!rc && rename(tmp, final) != 0) {
+            rc = elbow_fail(err, ELBOW_EXIT_OUTPUT, "cannot rename %s to %s: %s", tmp, final, strerror(errno));
+            unlink(tmp);
+        }
+    }
+    for (int c = 0; snames && c < scols; c++) free(snames[c]);
+    free(snames);
+    free(ser);
+    free(data);
+    free(status);
+    free(names);
+    return rc;
+}
+
 int gather_sweep(const char *dir, const GatherOptions *g, ElbowError *err) {
     SweepTable t;
     if (sweep_table_read(dir, &t, err)) return err->code;
@@ -404,6 +494,7 @@ int gather_sweep(const char *dir, const GatherOptions *g, ElbowError *err) {
         rc = rename_into(f, tmp, dir, "sweep.csv", err);
     }
     if (!rc && g->series) rc = gather_series(dir, &t, st, g, err);
+    if (!rc && output_h5_available()) rc = gather_hdf5(dir, &t, &cols, table, st, g->series != NULL, err);
     if (!rc && (g->plots || g->response)) {
         if (g->plots && !plot_available()) {
             if (!g->quiet) fprintf(stderr, "elbowsim: warning: built without plotting: the sweep has no figures\n");

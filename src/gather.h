@@ -11,7 +11,9 @@
  * <sweep>/sweep_series.csv (with series): run, time_s and the chosen timeseries.csv
  * columns of every done run, long format.
  * <sweep>/sensitivity.csv and sweep_tornado.png: standardised regression coefficients of
- * the response on the numeric keys (least squares, GSL), when there are enough done rows. */
+ * the response on the numeric keys (least squares, GSL), when there are enough done rows.
+ * <sweep>/sweep.h5 (a build with HDF5): /table (sweep.csv's key and measure columns as
+ * float64, `columns` attribute), /status and, with series, /series: the same doubles. */
 #ifndef ELBOW_GATHER_H
 #define ELBOW_GATHER_H
 

@@ -305,7 +305,9 @@ int model_enum_index(const char *const *names, int n, const char *name);
  * each is a warning, never an error */
 typedef struct {
     double body_mass;          /* [kg] the subject's body mass, for the segment-mass check */
-    double point_to_bone;      /* [m] a muscle point farther than this from its bone's surface */
+    double point_to_bone;      /* [m] an origin or insertion farther than this from its bone's surface */
+    double via_to_bone;        /* [m] a via point farther than this (via points may guide a path
+                                  over soft tissue, e.g. the triceps over the distal humerus) */
     double wrap_to_bone;       /* [m] a wrap surface farther than this from its bone's surface */
     double joint_to_bone;      /* [m] a joint centre farther than this from a bone it joins */
     double pronation_tolerance; /* [rad] measured vs declared mesh_pronation_deg */

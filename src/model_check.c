@@ -265,11 +265,15 @@ int check_model_placement(ElbowModel *m) {
         for (int k = 0; k < md->npoints; k++) {
             const PathPointDef *pp = &md->points[k];
             double d = group_distance(m, pp->body, pp->point, &has);
-            if (has && d > c->point_to_bone)
+            int via = k > 0 && k < md->npoints - 1; /* not the origin or the insertion */
+            double limit = via ? c->via_to_bone : c->point_to_bone;
+            if (has && d > limit)
                 model_add_warning(m,
-                                  "muscle '%s' path[%d] on '%s': %.1f mm from the bone's surface (more than "
-                                  "model.checks.point_to_bone_mm %.3g): the attachment may not follow the mesh",
-                                  md->name, k, m->bodies[pp->body].name, d * 1e3, c->point_to_bone * 1e3);
+                                  "muscle '%s' path[%d] (%s) on '%s': %.1f mm from the bone's surface (more than "
+                                  "model.checks.%s %.3g): the %s may not follow the mesh",
+                                  md->name, k, via ? "via point" : k == 0 ? "origin" : "insertion", m->bodies[pp->body].name,
+                                  d * 1e3, via ? "via_point_to_bone_mm" : "point_to_bone_mm", limit * 1e3,
+                                  via ? "via point" : "attachment");
         }
         for (int k = 0; k < md->nwraps; k++) {
             const WrapDef *w = &md->wraps[k];

@@ -477,6 +477,9 @@ int output_columns(const ElbowModel *m, OutputColumn *cols, int cap) {
         for (int k = 0; k < 7; k++)
             column(cols, cap, &n, OUTPUT_GROUP_MUSCLES, muscle_units[k], m->muscles[i].name, muscle_cols[k], NULL);
     for (int k = 0; k < 4; k++) column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", tail[k], NULL, NULL);
+    /* the joints' work (the stops absorbing impacts) and the balance that includes it */
+    column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", "joint_work_J", NULL, NULL);
+    column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", "energy_balance_with_joints_J", NULL, NULL);
     /* joint reactions (reactions.h): in the hinge formulation the elbow hinge carries the
      * humeroulnar and humeroradial load together and the radius pivot replaces the DRUJ, so
      * those columns are named for what they hold; the humeroradial ones are NaN */
@@ -488,9 +491,6 @@ int output_columns(const ElbowModel *m, OutputColumn *cols, int cap) {
     column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N m", "flexion_stop_moment_Nm", NULL, NULL);
     column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "N m", "pronation_stop_moment_Nm", NULL, NULL);
     column(cols, cap, &n, OUTPUT_GROUP_REACTIONS, "1", "humeroradial_share", NULL, NULL);
-    /* the joints' work (the stops absorbing impacts) and the balance that includes it */
-    column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", "joint_work_J", NULL, NULL);
-    column(cols, cap, &n, OUTPUT_GROUP_ENERGY, "J", "energy_balance_with_joints_J", NULL, NULL);
     return n;
 }
 
@@ -533,6 +533,8 @@ void output_row_values(const SimState *s, double *out) {
     *out++ = s->potential_energy;
     *out++ = s->work_in;
     *out++ = s->kinetic_energy + s->potential_energy - s->work_in;
+    *out++ = s->joint_work;
+    *out++ = s->kinetic_energy + s->potential_energy - s->work_in - s->joint_work;
     const ElbowReactions *r = &s->reactions;
     out = reaction_values(&r->humeroulnar, out);
     out = reaction_values(&r->humeroradial, out);
@@ -541,8 +543,6 @@ void output_row_values(const SimState *s, double *out) {
     *out++ = r->flexion_stop_moment;
     *out++ = r->pronation_stop_moment;
     *out++ = r->humeroradial_share;
-    *out++ = s->joint_work;
-    *out++ = s->kinetic_energy + s->potential_energy - s->work_in - s->joint_work;
 }
 
 size_t output_format_row(const double *values, int n, char *line) {
@@ -704,6 +704,8 @@ int output_open(RunOutput *o, const ElbowModel *m, int force, ElbowError *err) {
         return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed: %s", path, strerror(e ? e : EIO));
     }
     o->formats = m->output.formats ? m->output.formats : 1u << OUTPUT_FORMAT_CSV;
+    /* timeseries.sto is made from the CSV: asking for it writes the CSV too */
+    if (o->formats & (1u << OUTPUT_FORMAT_STO)) o->formats |= 1u << OUTPUT_FORMAT_CSV;
     o->ncolumns = output_columns(m, NULL, 0);
     o->columns = calloc((size_t)o->ncolumns, sizeof *o->columns);
     o->values = calloc((size_t)o->ncolumns, sizeof *o->values);

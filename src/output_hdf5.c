@@ -7,6 +7,7 @@
 #include <hdf5.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define CHUNK_ROWS 1024 /* rows per chunk, and per write */
 #define DEFLATE_LEVEL 1 /* zlib level: the fastest; shuffle first makes doubles compress */
@@ -183,4 +184,36 @@ int output_h5_close(OutputH5 *h, ElbowError *err) {
         rc = ELBOW_EXIT_OUTPUT;
     free(h);
     return rc;
+}
+
+int output_h5_available(void) { return 1; }
+
+int output_h5_write_tables(const char *path, const char *format, const OutputH5Table *tables, int n, ElbowError *err) {
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t file = H5Fcreate(path, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+    if (file < 0) return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: cannot create (libhdf5; does it exist?)", path);
+    int ok = string_attribute(file, "format", &format, 0) == 0;
+    for (int t = 0; t < n && ok; t++) {
+        const OutputH5Table *tb = &tables[t];
+        hsize_t dims[2] = {(hsize_t)tb->rows, (hsize_t)tb->cols};
+        hsize_t chunk[2] = {(hsize_t)(tb->rows < 1024 ? (tb->rows > 0 ? tb->rows : 1) : 1024), (hsize_t)tb->cols};
+        hid_t space = H5Screate_simple(2, dims, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE), dset = -1;
+        ok = space >= 0 && dcpl >= 0 && tb->cols > 0;
+        if (ok && tb->rows > 0)
+            ok = H5Pset_chunk(dcpl, 2, chunk) >= 0 && H5Pset_shuffle(dcpl) >= 0 && H5Pset_deflate(dcpl, DEFLATE_LEVEL) >= 0;
+        if (ok) dset = H5Dcreate2(file, tb->name, H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+        ok = ok && dset >= 0;
+        if (ok && tb->rows > 0) ok = H5Dwrite(dset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, tb->data) >= 0;
+        if (ok) ok = string_attribute(dset, "columns", tb->columns, tb->cols) == 0;
+        if (ok && tb->note) ok = string_attribute(dset, "description", &tb->note, 0) == 0;
+        if (dset >= 0) H5Dclose(dset);
+        if (dcpl >= 0) H5Pclose(dcpl);
+        if (space >= 0) H5Sclose(space);
+    }
+    if (H5Fclose(file) < 0) ok = 0;
+    if (!ok) {
+        unlink(path);
+        return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: write failed (libhdf5; disk full?)", path);
+    }
+    return 0;
 }

@@ -6,7 +6,7 @@
  *   /residuals  [rows, 4]          eqs. 3-6
  *   /loads      [rows, 3 x loads]  (absent without loads)
  *   /muscles    [rows, 7 x muscles]
- *   /energy     [rows, 4]
+ *   /energy     [rows, 6]          kinetic, potential, work in, balance, joints' work, balance with it
  *   /reactions  [rows, 25]
  * A 2-D dataset carries the attributes columns (its CSV column names, in order) and units
  * (one per column; "1" = a pure number); the file carries format = "elbowsim-timeseries 1".
@@ -32,5 +32,21 @@ int output_h5_row(OutputH5 *h, const double *values);
 int output_h5_check(const OutputH5 *h, ElbowError *err);
 /* writes the buffered rows, closes and frees (err may be NULL: abort) */
 int output_h5_close(OutputH5 *h, ElbowError *err);
+
+/* a whole table as one dataset: rows x cols float64 (chunked, shuffle + deflate), with
+ * `columns` (names) and, when given, `units` attributes */
+typedef struct {
+    const char *name;              /* dataset name, e.g. "table" */
+    long rows;
+    int cols;
+    const double *data;            /* [rows * cols], row-major */
+    const char *const *columns;    /* [cols] */
+    const char *note;              /* a `description` attribute, or NULL */
+} OutputH5Table;
+/* writes the tables into a new file path (H5F_ACC_EXCL: never through a planted name) with a
+ * `format` attribute; 0, or ELBOW_EXIT_OUTPUT naming the path (the file is removed) */
+int output_h5_write_tables(const char *path, const char *format, const OutputH5Table *tables, int n, ElbowError *err);
+/* 1 if this build writes HDF5 */
+int output_h5_available(void);
 
 #endif

@@ -22,3 +22,11 @@ int output_h5_close(OutputH5 *h, ElbowError *err) {
     (void)err;
     return 0;
 }
+
+int output_h5_write_tables(const char *path, const char *format, const OutputH5Table *tables, int n, ElbowError *err) {
+    (void)format;
+    (void)tables;
+    (void)n;
+    return elbow_fail(err, ELBOW_EXIT_OUTPUT, "%s: this elbowsim was built without HDF5 (ELBOW_WITH_HDF5=OFF)", path);
+}
+int output_h5_available(void) { return 0; }

@@ -351,11 +351,6 @@ static char *run_summary_yaml(const RunResult *res, const ElbowModel *m, const S
 }
 
 static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunResult *res, ElbowError *err) {
-    if (opt->write_output && (m->output.formats & OUTPUT_FORMAT_BIT(OUTPUT_FORMAT_HDF5)))
-        return run_model_end(m, NULL, elbow_fail(err, ELBOW_EXIT_USAGE,
-                                                 "%s: output.format hdf5: this elbowsim has no HDF5 writer; it writes "
-                                                 "csv and sto",
-                                                 m->scene_path));
     int rc = finalize_model(m, err);
     if (rc) return run_model_end(m, NULL, rc);
     if (!opt->quiet)

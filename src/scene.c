@@ -908,8 +908,6 @@ static int read_output_format(Walk *w, ElbowModel *m, SNode *o) {
         if (kind < 0)
             return fail_at(w, c, key, "expected one of csv, hdf5, sto, got %s", c->kind == SN_SCALAR ? c->text : kind_name(c));
         if (formats & (1u << kind)) return fail_at(w, c, key, "%s is listed twice", c->text);
-        if (kind == OUTPUT_FORMAT_STO)
-            return fail_at(w, c, key, "sto (OpenSim storage) is not written by this build; use csv or hdf5");
 #ifndef ELBOW_HAVE_HDF5
         if (kind == OUTPUT_FORMAT_HDF5)
             return fail_at(w, c, key, "hdf5 is not available: this elbowsim was built with ELBOW_WITH_HDF5=OFF");

@@ -183,7 +183,8 @@ SECTION(scene_muscle_schema, "model.muscles.*name*", muscle_keys,
 /* ------------------------------------------------------------------ model --- */
 
 static const SchemaKey checks_keys[] = {
-    NUM(CheckDef, "point_to_bone_mm", point_to_bone, "mm", 0.001, 5, 0, 1000, LO, "warn when a muscle point is farther from its bone's surface"),
+    NUM(CheckDef, "point_to_bone_mm", point_to_bone, "mm", 0.001, 5, 0, 1000, LO, "warn when a muscle's origin or insertion is farther from its bone's surface"),
+    NUM(CheckDef, "via_point_to_bone_mm", via_to_bone, "mm", 0.001, 25, 0, 1000, LO, "warn when a via point is farther from its bone's surface (via points may guide a path over soft tissue)"),
     NUM(CheckDef, "wrap_to_bone_mm", wrap_to_bone, "mm", 0.001, 5, 0, 1000, LO, "warn when a wrap surface is farther from its bone's surface"),
     NUM(CheckDef, "joint_to_bone_mm", joint_to_bone, "mm", 0.001, 15, 0, 1000, LO, "warn when a joint centre is farther from a bone it joins"),
     NUM(CheckDef, "pronation_tolerance_deg", pronation_tolerance, "deg", DEG, 45, 0, 180, LO, "warn when the meshes' measured pronation differs more from mesh_pronation_deg"),

@@ -516,8 +516,9 @@ static int load_design(const RunOptions *opt, ElbowModel *m, SweepDesign *d, Elb
 }
 
 /* row r into sweep folder dir (which holds the design); a complete row is left alone */
-static int run_row(const RunOptions *opt, const SweepDesign *d, const char *dir, long r, RunResult *res,
-                   int *skipped, ElbowError *err) {
+static int run_row(const RunOptions *opt, const SweepDesign *d, const char *dir, long r, const char *label,
+                   RunResult *res, int *skipped, ElbowError *err) {
+    memset(res, 0, sizeof *res);
     char folder[160];
     sweep_design_folder(d, r, folder, sizeof folder);
     *skipped = 0;
@@ -535,10 +536,14 @@ static int run_row(const RunOptions *opt, const SweepDesign *d, const char *dir,
     sub.overrides = ro.ov;
     sub.noverrides = ro.n;
     sub.force = 0;
-    sub.quiet = 1; /* the sweep reports each row */
+    sub.quiet = 1; /* the sweep reports each row; its progress carries the label */
+    sub.progress_label = opt->quiet ? NULL : label;
+    sub.defer_warnings = 1;
     sub.write_output = 1;
     int rc = run_scene(&sub, res, err);
     row_overrides_free(&ro);
+    if (res->video_warning[0] && !opt->quiet)
+        fprintf(stderr, "elbowsim: warning: no video: %s (the PNG frames are kept)\n", res->video_warning);
     return rc;
 }
 
@@ -607,7 +612,7 @@ int sweep_run_index(const RunOptions *opt, const char *list, RunResult *res, Elb
         int skipped = 0;
         ElbowError rerr = {0, ""};
         RunResult r;
-        int rrc = run_row(opt, &d, dir, rows[i], &r, &skipped, &rerr);
+        int rrc = run_row(opt, &d, dir, rows[i], NULL, &r, &skipped, &rerr);
         if (!rrc && skipped && !opt->quiet) printf("elbowsim: row %ld of %s is complete already\n", rows[i], dir);
         if (rrc) {
             if (!first_rc) {
@@ -687,7 +692,14 @@ static int run_local(const SweepOptions *o, const SweepDesign *d, const char *di
             int skipped;
             ElbowError rerr = {0, ""};
             sweep_design_folder(d, todo[i], folder, sizeof folder);
-            int rc = run_row(&o->run, d, dir, todo[i], &res, &skipped, &rerr);
+            char label[64], rt[1200];
+            snprintf(label, sizeof label, "run %ld of %ld", i + 1, ntodo);
+            if (!o->run.quiet) {
+                row_text(d, todo[i], rt, sizeof rt);
+                printf("elbowsim: sweep %s: %s (%s)\n", label, rt, folder);
+                fflush(stdout);
+            }
+            int rc = run_row(&o->run, d, dir, todo[i], label, &res, &skipped, &rerr);
             if (rc == ELBOW_EXIT_INTERRUPTED) break;
             if (rc) {
                 (*nfailed)++;
@@ -700,8 +712,7 @@ static int run_local(const SweepOptions *o, const SweepDesign *d, const char *di
             } else {
                 (*ndone)++;
             }
-            if (!o->run.quiet) printf("elbowsim: sweep: run %ld of %ld (%s) %s\n", i + 1, ntodo, folder, rc ? "failed" : "done");
-            fflush(stdout);
+
         }
         return first_rc;
     }

@@ -107,10 +107,8 @@ static int test_model_queries(void) {
     ENSURE(elbowsim_model_timestep(m) == 0.001);
     ENSURE(elbowsim_model_duration(m) == 0.25);
     ENSURE(elbowsim_model_steps(m) == 250);
-    /* no warning but the muscle points that today's generated tube bones leave more than 5 mm
-     * off (listed in tests/test_model_check.c, until the reshaped bones land) */
-    for (int i = 0; i < elbowsim_model_warning_count(m); i++)
-        ENSURE(strstr(elbowsim_model_warning(m, i), "from the bone's surface") != NULL);
+    /* the shipped model draws no warning */
+    ENSURE(elbowsim_model_warning_count(m) == 0);
     ENSURE(elbowsim_model_warning(m, elbowsim_model_warning_count(m)) == NULL);
     /* misuse */
     ENSURE(elbowsim_model_count(NULL, ELBOWSIM_BODY) == -1);

@@ -557,7 +557,7 @@ static int test_warnings_fire_on_crafted_cases(void) {
     const char *far = arm_scene("arm_far.yaml", NULL, arm_muscle("[0.028, 0.2, 0]", INSERTION, WRAP_OK), NULL);
     model_init(m);
     ENSURE(load(far, NULL, 0, m, &e) == 0);
-    ENSURE(m->nwarnings == 1 && count_warnings(m, "muscle 'm1' path[0] on 'humerus': 8.0 mm from the bone's surface") == 1);
+    ENSURE(m->nwarnings == 1 && count_warnings(m, "muscle 'm1' path[0] (origin) on 'humerus': 8.0 mm from the bone's surface") == 1);
     model_free(m);
     /* ... quiet with a 10 mm threshold */
     const char *ov1b[] = {"model.checks.point_to_bone_mm=10"};
@@ -632,14 +632,6 @@ static int test_warnings_fire_on_crafted_cases(void) {
 
 /* ---- 7. the shipped model is quiet ----------------------------------------------------- */
 
-/* muscle points of the shipped scenes that are more than 5 mm from today's generated tube
- * bones (tools/meshgen.c). The bones are being reshaped to keep every attachment within 5 mm;
- * until that lands these (and only these) may warn, each at most 20 mm off. */
-static const char *const known_far_points[] = {
-    "'biceps_radius' path[0]", "'biceps_radius' path[1]", "'biceps_ulna' path[1]", "'biceps_ulna' path[2]",
-    "'triceps' path[0]",       "'triceps' path[1]",       "'triceps' path[2]",     "'anconeus' path[0]",
-    "'brachioradialis' path[0]", "'brachioradialis' path[1]", "'pronator_teres' path[1]"};
-
 static int test_shipped_model_quiet(void) {
     const char *scenes[] = {"scenes/elbow.yaml", "scenes/elbow_hill.yaml", "scenes/combined.yaml",
                             "scenes/biceps_impulse.yaml"};
@@ -649,15 +641,10 @@ static int test_shipped_model_quiet(void) {
     for (int s = 0; s < 4; s++) {
         model_init(m);
         ENSURE(load(scenes[s], NULL, 0, m, &e) == 0);
-        for (int i = 0; i < m->nwarnings; i++) {
-            const char *w = m->warnings[i];
-            int known = 0;
-            for (size_t k = 0; k < sizeof known_far_points / sizeof *known_far_points; k++)
-                if (strstr(w, known_far_points[k]) && strstr(w, "from the bone's surface")) known = 1;
-            double mm = known ? strtod(strstr(w, "': ") + 3, NULL) : 0;
-            if (!known || !(mm <= 20.0)) fprintf(stderr, "  %s: %s\n", scenes[s], w);
-            ENSURE(known && mm <= 20.0);
-        }
+        /* not one warning: every origin and insertion within 5 mm of its bone, every via point
+         * within 25 mm (tools/meshgen.c shapes the bones where the paths attach) */
+        for (int i = 0; i < m->nwarnings; i++) fprintf(stderr, "  %s: %s\n", scenes[s], m->warnings[i]);
+        ENSURE(m->nwarnings == 0);
         model_free(m);
     }
     /* the measured mesh pronation follows the kinematics' sign: the shipped radius mesh turned

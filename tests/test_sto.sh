@@ -55,7 +55,7 @@ for j, (ls, lc) in enumerate(zip(labels, head)):
             assert (math.isnan(a) and math.isnan(b)) or a == b, (lc, r, a, b)
         checked += 1
 # the angles are in degrees, as inDegrees=yes says: 90 deg flexion at t = 0
-assert rows[0][labels.index("flexion_deg")] == 90.0
+assert abs(rows[0][labels.index("flexion_deg")] - 90.0) < 1e-9  # exact up to rounding
 print(f"  {len(rows)} rows x {len(labels)} columns, {checked} values equal to the CSV's")
 PYEOF
 then ok "the documented-format reader parses timeseries.sto and finds the CSV's values (rad -> deg)"
@@ -80,12 +80,16 @@ else
   ls "$root"; bad "inverse-dynamics of the .sto / .mot differs from the CSV's"
 fi
 
-"$elbowsim" run scenes/biceps_impulse.yaml --format csv,hdf5 --set "output.root=$root" --set output.name=h5 \
-  >/dev/null 2>"$root/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "hdf5" "$root/err" && [ ! -e "$root/h5" ] && ok "--format hdf5 without an HDF5 writer: exit 2, nothing written" \
-  || bad "--format hdf5: rc $rc $(cat "$root/err")"
+"$elbowsim" run scenes/biceps_impulse.yaml --format csv,hdf5,sto --no-plots --no-report --set experiment.duration=0.5 \
+  --set "output.root=$root" --set output.name=h5 >/dev/null 2>"$root/err"; rc=$?
+[ $rc -eq 0 ] && [ -f "$root/h5/timeseries.csv" ] && [ -f "$root/h5/timeseries.h5" ] && [ -f "$root/h5/timeseries.sto" ] \
+  && ok "--format csv,hdf5,sto: all three files" || bad "--format csv,hdf5,sto: rc $rc $(cat "$root/err")"
 "$elbowsim" run scenes/biceps_impulse.yaml --format csv,xml --set "output.root=$root" >/dev/null 2>"$root/err"; rc=$?
-[ $rc -eq 3 ] && grep -q "format\[1\]: expected one of csv, hdf5, sto, got xml" "$root/err" && ok "--format xml: exit 3 naming the entry" \
+[ $rc -eq 2 ] && grep -q "'xml' is not a format" "$root/err" && ok "--format xml: exit 2 naming the entry" \
   || bad "--format xml: rc $rc $(cat "$root/err")"
+printf 'include: %s/scenes/biceps_impulse.yaml\noutput: {format: [csv, xml]}\n' "$PWD" > "$root/xml.yaml"
+"$elbowsim" check "$root/xml.yaml" >/dev/null 2>"$root/err"; rc=$?
+[ $rc -eq 3 ] && grep -q "format\[1\]: expected one of csv, hdf5, sto, got xml" "$root/err" && ok "output.format [csv, xml]: exit 3 naming the entry" \
+  || bad "output.format xml: rc $rc $(cat "$root/err")"
 echo "$n checks, $fail failed"
 [ $fail -eq 0 ]
