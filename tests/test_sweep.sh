@@ -166,6 +166,32 @@ awk -F, '$2 == "experiment.loads.weight.weight_kg" { exit !($3 < 0) }' "$root/o/
 "$elbowsim" gather "$root/o/grid" --quiet --no-plots --series flexion_deg,biceps_radius_tension_N --every 2
 h=$(head -1 "$root/o/grid/sweep_series.csv"); nrow=$(tail -n +2 "$root/o/grid/sweep_series.csv" | wc -l)
 [ "$h" = "run,time_s,flexion_deg,biceps_radius_tension_N" ] && [ "$nrow" -ge 6 ] && ok "--series: long table of the chosen columns ($nrow rows)" || bad "series: $h / $nrow"
+# sweep.h5 (this build has HDF5): the table's and the series' numbers as the CSVs have them
+if /usr/bin/python3 - "$root/o/grid" <<'PY'
+import csv, math, sys
+import h5py
+d = sys.argv[1]
+with h5py.File(f"{d}/sweep.h5", "r") as f:
+    assert f.attrs["format"] in ("elbowsim-sweep 1", b"elbowsim-sweep 1")
+    cols = [c.decode() if isinstance(c, bytes) else c for c in f["table"].attrs["columns"]]
+    t = f["table"][()]
+    st = f["status"][()]
+    ser = f["series"][()]
+rows = list(csv.DictReader(open(f"{d}/sweep.csv")))
+assert t.shape == (len(rows), len(cols)), (t.shape, len(rows), len(cols))
+n = 0
+for i, r in enumerate(rows):
+    assert st[i][0] == 1.0 and r["status"] == "done"
+    for j, c in enumerate(cols):
+        v = float(r[c]) if r[c] != "" else math.nan
+        assert (math.isnan(v) and math.isnan(t[i][j])) or v == t[i][j], (c, i, v, t[i][j])
+        n += 1
+s = list(csv.reader(open(f"{d}/sweep_series.csv")))
+assert ser.shape == (len(s) - 1, len(s[0]))
+assert all(float(s[k + 1][j]) == ser[k][j] for k in range(len(s) - 1) for j in range(len(s[0])))
+print(f"  {n} table values and {ser.size} series values equal to the CSVs'")
+PY
+then ok "sweep.h5 (read with h5py) holds sweep.csv's and sweep_series.csv's values exactly"; else bad "sweep.h5 differs from the CSVs"; fi
 err=$("$elbowsim" gather "$root/o/grid" --series no_such_col 2>&1); rc=$?
 [ "$rc" = 2 ] && [[ "$err" == *"no column no_such_col"* ]] && ok "--series with an unknown column: exit 2" || bad "series unknown: rc $rc: $err"
 err=$("$elbowsim" gather "$repo/scenes" 2>&1); rc=$?
