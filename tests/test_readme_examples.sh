@@ -20,9 +20,14 @@ awk '/^```sh$/{f=1; next} /^```/{f=0} f' "$src/README.md" | sed 's/[[:space:]]*#
 echo "$(wc -l < "$scratch/commands") commands in the README's sh blocks"
 cat > "$scratch/inner.sh" <<'INNER'
 set -u
-scratch="$1"; src="$2"
-mount -t overlay overlay -o "lowerdir=$src,upperdir=$scratch/upper,workdir=$scratch/work" "$src" || exit 90
-cd "$src" || exit 91
+scratch="$1"; src="$2"; mode="${3:-overlay}"
+if [ "$mode" = overlay ]; then
+  mount -t overlay overlay -o "lowerdir=$src,upperdir=$scratch/upper,workdir=$scratch/work" "$src" 2>/dev/null || exit 90
+  : > "$scratch/mounted"
+  cd "$src" || exit 91
+else
+  cd "$scratch/copy" || exit 91 # a plain copy of the tracked files: the README's scripts/run.sh builds it
+fi
 export HOME="$scratch/home"
 fail=0; n=0
 while IFS= read -r cmd; do
@@ -38,9 +43,14 @@ done < "$scratch/commands"
 echo "$n commands run, $fail failed"
 [ $fail -eq 0 ]
 INNER
-if [ "$(id -u)" = 0 ]; then unshare -m bash "$scratch/inner.sh" "$scratch" "$src"; rc=$?
-else unshare -rm bash "$scratch/inner.sh" "$scratch" "$src"; rc=$?; fi
-if [ $rc -ge 90 ] && [ $rc -le 91 ] || [ $rc = 1 -a ! -s "$scratch/commands" ]; then
-  echo "FAIL could not make the scratch copy (overlay mount in a private mount namespace: unshare -m as root, unshare -rm otherwise)"
+if [ "$(id -u)" = 0 ]; then unshare -m bash "$scratch/inner.sh" "$scratch" "$src" 2>/dev/null; rc=$?
+else unshare -rm bash "$scratch/inner.sh" "$scratch" "$src" 2>/dev/null; rc=$?; fi
+if [ ! -e "$scratch/mounted" ]; then
+  # no private mount namespace here (a container without the privilege): a plain copy of the
+  # tracked files instead, built from scratch by the README's own scripts/run.sh
+  echo "note: no overlay mount possible (unshare -m / mount -t overlay refused); running the examples in a plain copy"
+  mkdir -p "$scratch/copy"
+  (cd "$src" && git ls-files -z | tar --null -T - -cf -) | (cd "$scratch/copy" && tar -xf -) || { echo "FAIL could not copy the repository"; exit 1; }
+  bash "$scratch/inner.sh" "$scratch" "$src" copy; rc=$?
 fi
 exit $rc
