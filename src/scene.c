@@ -643,7 +643,7 @@ static int check_landmark_roles(Walk *w, ElbowModel *m) {
             if (strcmp(b->landmarks[k].name, names[c])) continue;
             double dist = v3_dist(b->landmarks[k].point, centres[c]);
             if (dist > 0.005) {
-                char msg[1024];
+                char msg[512]; /* a model warning holds 512 */
                 snprintf(msg, sizeof msg, "model.elbow.%s is %.1f mm from the %s's landmark %s (%s)", keys[c], 1000 * dist,
                          b->name, names[c], b->landmarks[k].where);
                 scene_warn(m, msg);
