@@ -657,8 +657,17 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     }
     const char *ext = path_ext(path);
     int bad = 0;
-    if (len >= 3 && !memcmp(data, "ply", 3)) bad = check_ply(path, data, len, err, errsz);
-    else if (!strcasecmp(ext, "stl")) bad = check_stl(path, data, len, err, errsz);
+    /* assimp takes the PLY magic in any case ("pLy" too, then hangs on a garbled header:
+     * tests/fuzz/regressions/mesh-assimp-ply-mixed-case-magic-hang): the header check sees
+     * whatever assimp would read as PLY, and a .ply file must start with the magic */
+    if (len >= 3 && !strncasecmp(data, "ply", 3)) {
+        if (memcmp(data, "ply", 3) || (len > 3 && data[3] != '\n' && data[3] != '\r'))
+            bad = seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
+        else bad = check_ply(path, data, len, err, errsz);
+    } else if (!strcasecmp(ext, "ply")) {
+        bad = seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
+    }
+    if (!bad && !strcasecmp(ext, "stl")) bad = check_stl(path, data, len, err, errsz);
     if (!bad && !strcasecmp(ext, "off"))
         bad = check_off(path, data, len, err, errsz);
     if (bad) {
