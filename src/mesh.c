@@ -379,7 +379,7 @@ short_file:
  * forever on one: tests/fuzz/fuzz_mesh). */
 static int check_ply(const char *path, const char *t, size_t len, char *err, size_t errsz) {
     size_t pos = 0, headlen = len < (1u << 20) ? len : (1u << 20);
-    int binary = 0, big_endian = 0, have_element = 0, nel = 0;
+    int binary = 0, big_endian = 0, have_element = 0, nel = 0, props_closed = 0;
     PlyElement el[PLY_MAX_ELEMENTS];
     double need = 0.0, elem_min = 0.0, count = 0.0, worst = -1.0, worst_count = 0.0;
     char ename[32] = "", worst_name[32] = "";
@@ -442,16 +442,24 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
             if ((!ascii && !binary) || !tok_is(ver, nv, "1.0"))
                 return seterr(err, errsz, "mesh '%s': PLY format line must be 'format ascii|binary_little_endian|"
                                           "binary_big_endian 1.0'", path);
-        } else if (tok_is(tok, n, "comment") || tok_is(tok, n, "obj_info") || (tok_is(tok, n, "ply") && pos <= 4)) {
+        } else if (tok_is(tok, n, "obj_info")) {
+            /* assimp ends an element's properties at an obj_info line (a property after it is not
+             * the element's there): tests/fuzz/regressions/header-assimp-ply-obj-info-property-oom */
+            if (have_element) props_closed = 1;
+        } else if (tok_is(tok, n, "comment") || (tok_is(tok, n, "ply") && pos <= 4)) {
             /* nothing to check */
         } else if (n && !tok_is(tok, n, "element") && !tok_is(tok, n, "property")) {
             return seterr(err, errsz, "mesh '%s': unknown PLY header line starting '%.*s' (expected format, "
                                       "element, property, comment, obj_info or end_header)", path, (int)(n < 24 ? n : 24), tok);
         } else if (tok_is(tok, n, "property") && !have_element) {
             return seterr(err, errsz, "mesh '%s': PLY property before any element", path);
+        } else if (tok_is(tok, n, "property") && props_closed) {
+            return seterr(err, errsz, "mesh '%s': PLY property after an obj_info line: properties must follow "
+                                      "their element (move obj_info before the elements)", path);
         } else if (tok_is(tok, n, "element")) {
             if (have_element) PLY_ADD_ELEMENT_();
             have_element = 1;
+            props_closed = 0;
             elem_min = 0.0;
             n = line_token(t, headlen, &pos, &tok);
             if (!ply_name_ok(tok, n))
