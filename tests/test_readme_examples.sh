@@ -24,6 +24,9 @@ scratch="$1"; src="$2"; mode="${3:-overlay}"
 if [ "$mode" = overlay ]; then
   mount -t overlay overlay -o "lowerdir=$src,upperdir=$scratch/upper,workdir=$scratch/work" "$src" 2>/dev/null || exit 90
   : > "$scratch/mounted"
+  # out/ starts empty, as in a fresh clone (run folders already in the worktree would sit in
+  # the overlay's lower layer, where a directory cannot be renamed over)
+  rm -rf "$src/out" && mkdir -p "$src/out" || exit 91
   cd "$src" || exit 91
 else
   cd "$scratch/copy" || exit 91 # a plain copy of the tracked files: the README's scripts/run.sh builds it
