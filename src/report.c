@@ -93,14 +93,17 @@ static const char report_css[] =
     "th:first-child,td:first-child{text-align:left}pre{background:#f6f6f6;padding:.6em;overflow:auto;max-height:28em;"
     "font-size:.8em}.fig figure{display:inline-block;width:47%;margin:.5em 1%;vertical-align:top}.fig img{max-width:100%;border:1px solid #ddd;margin:.3em 0}.warn{color:#a40}"
     "#player img{max-width:100%;border:1px solid #ddd;display:block}#player input{width:70%}"
-    "#selftest{font-family:monospace}";
+    "video{max-width:100%;border:1px solid #ddd;display:block}#selftest{font-family:monospace}";
 
 /* the page's script: the frame scrubber (slider + play/pause at the run's fps) and, when the
  * page is opened as report.html#selftest, a self-test that writes its verdict into #selftest
- * (every image loaded, the scrubber changes the frame, play advances it) for headless checks */
+ * (every image loaded, the scrubber changes the frame, play advances it, frames.mp4 decodes and
+ * lasts its frames at the run's fps) for headless checks */
 static const char report_js[] =
     "(function(){'use strict';\n"
-    "var errors=[];window.addEventListener('error',function(e){errors.push(String(e.message||e));},true);\n"
+    "var errors=[];window.addEventListener('error',function(e){\n"
+    "  if(e.target&&e.target!==window&&e.target.tagName)return;/* an image or the video: checked on its own below */\n"
+    "  errors.push(String(e.message||e));},true);\n"
     "var consoleError=console.error;console.error=function(){errors.push(Array.prototype.join.call(arguments,' '));\n"
     "  return consoleError.apply(console,arguments);};\n"
     "var P=document.getElementById('player'),img=null,slider=null,btn=null,label=null,timer=null,n=0,fps=10;\n"
@@ -117,6 +120,9 @@ static const char report_js[] =
     "  btn.addEventListener('click',function(){if(timer)pause();else play();});show(1);}\n"
     "function loaded(im){return new Promise(function(res){if(im.complete)res(im.naturalWidth>0);\n"
     "  else{im.addEventListener('load',function(){res(im.naturalWidth>0);});im.addEventListener('error',function(){res(false);});}});}\n"
+    "function videoLoaded(v){return new Promise(function(res){if(v.error)res({ok:false,why:'error '+v.error.code});\n"
+    "  else if(v.readyState>=2)res({ok:true});else{v.addEventListener('loadeddata',function(){res({ok:true});});\n"
+    "  v.addEventListener('error',function(){res({ok:false,why:'error '+(v.error?v.error.code:'?')});});v.load();}});}\n"
     "function wait(ms){return new Promise(function(r){setTimeout(r,ms);});}\n"
     "async function selftest(){var out=document.getElementById('selftest'),fail=[];\n"
     "  var imgs=Array.prototype.slice.call(document.images),ok=0;\n"
@@ -128,9 +134,16 @@ static const char report_js[] =
     "    show(1);btn.click();await wait(3000/fps);var at=slider.value|0;btn.click();\n"
     "    if(!(at>1))fail.push('play did not advance the frame');if(timer)fail.push('pause did not stop');\n"
     "    scrub='scrubbed to '+n+', played to '+at;}\n"
+    "  var V=document.getElementById('video'),vid='';\n"
+    "  if(V){var r=await videoLoaded(V);if(!r.ok)fail.push('video did not load: '+r.why);else{\n"
+    "    var want=parseInt(V.getAttribute('data-frames'),10)/(parseFloat(V.getAttribute('data-fps'))||10);\n"
+    "    if(!(V.videoWidth>0&&V.videoHeight>0))fail.push('video has no picture');\n"
+    "    if(want>0&&!(Math.abs(V.duration-want)<=1.5/(parseFloat(V.getAttribute('data-fps'))||10)+0.05))\n"
+    "      fail.push('video lasts '+V.duration+' s, metadata says '+want+' s');\n"
+    "    vid='; video '+V.videoWidth+'x'+V.videoHeight+', '+V.duration.toFixed(3)+' s';}}\n"
     "  if(errors.length)fail.push('script errors: '+errors.join('; '));\n"
     "  out.textContent=(fail.length?'SELFTEST FAIL ':'SELFTEST PASS ')+ok+'/'+imgs.length+' images loaded; '+scrub+\n"
-    "    (fail.length?'; '+fail.join('; '):'');}\n"
+    "    vid+(fail.length?'; '+fail.join('; '):'');}\n"
     "if(location.hash==='#selftest')window.addEventListener('load',function(){selftest();});\n"
     "})();\n";
 
@@ -191,6 +204,13 @@ static void model_section(FILE *f, const ElbowModel *m) {
     }
 }
 
+/* the "frames: N" line of metadata.yaml (frames drawn: piped to frames.mp4 and/or written as PNG);
+ * 0 when it is missing */
+static long metadata_frames(const char *meta) {
+    const char *p = meta ? strstr(meta, "\nframes: ") : NULL;
+    return p ? strtol(p + 9, NULL, 10) : 0;
+}
+
 /* the warnings block of metadata.yaml: the kinds that happened (count > 0) */
 static int metadata_warnings(FILE *f, const char *meta) {
     const char *w = meta ? strstr(meta, "\nwarnings:\n") : NULL;
@@ -233,6 +253,10 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
     char **figs = NULL;
     int nfigs = list_figures(dir, &figs);
     long nframes = count_frames(dir);
+    /* frames.mp4 (--video): a regular file, and the frame count metadata.yaml gives for it */
+    snprintf(path, sizeof path, "%s/frames.mp4", dir);
+    int have_video = stat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0;
+    long video_frames = metadata_frames(meta);
     snprintf(tmp, sizeof tmp, "%s/.report.html.tmp-%ld", dir, (long)getpid());
     unlink(tmp); /* a leftover of this pid */
     FILE *f = output_fopen_new(tmp);
@@ -274,6 +298,12 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
                        "<input id=\"scrub\" type=\"range\" min=\"1\" max=\"%ld\" value=\"1\" step=\"1\"> "
                        "<span id=\"framelabel\"></span>\n</div>\n",
                     nframes, fps, nframes);
+        }
+        if (have_video) {
+            /* the run's frames.mp4 (H.264, --video); the self-test checks that it decodes */
+            fprintf(f, "<h2>Video</h2>\n<video id=\"video\" src=\"frames.mp4\" controls preload=\"auto\" muted"
+                       " playsinline data-frames=\"%ld\" data-fps=\"%.9g\"></video>\n",
+                    video_frames, have_model && m->render.fps > 0 ? m->render.fps : 10.0);
         }
         if (nfigs) {
             fputs("<h2>Figures</h2>\n<div class=\"fig\">\n", f);

@@ -5,6 +5,7 @@
 # no script or console error) and the DOM must say SELFTEST PASS; no console error reaches
 # chromium's log; nothing refers outside the folder; a screenshot is compared loosely with
 # tests/golden/report_screenshot.png. A damaged copy (a frame missing) must FAIL the self-test.
+# A --video run's page plays frames.mp4; chromium must decode it (a truncated file must FAIL).
 # chromium is a test dependency (scripts/setup.sh PACKAGES): without it this test FAILS (it
 # never skips), because a report that was never opened in a browser is not tested.
 set -u
@@ -66,6 +67,33 @@ rm "$root/damaged/frames/frame_000008.png"
 chrome --virtual-time-budget=20000 --dump-dom "file://$root/damaged/report.html#selftest" >"$root/dom2.html" 2>/dev/null
 grep -q 'SELFTEST FAIL.*frame 8 did not load' "$root/dom2.html" && ok "a report with a frame missing fails the self-test" \
   || bad "a damaged report passed: $(grep -o 'id="selftest">[^<]*' "$root/dom2.html")"
+
+# a video-only run (--video, no PNG frames): the page plays frames.mp4, and the self-test checks that
+# chromium decodes it and that it lasts metadata.yaml's frames at the run's fps
+if command -v ffmpeg >/dev/null; then
+  "$elbowsim" run scenes/biceps_impulse.yaml --quiet --video --set render.fps=10 --set render.width=320 \
+    --set render.height=240 --set experiment.duration=2 --set "output.root=$root/v" >/dev/null 2>"$root/vrun.err" \
+    || bad "the --video run failed: $(cat "$root/vrun.err")"
+  vdir="$root/v/biceps_impulse"
+  if [ -f "$vdir/frames.mp4" ] && [ ! -d "$vdir/frames" ]; then ok "--video alone: frames.mp4, no PNG frames"
+  else bad "--video alone: expected frames.mp4 and no frames/ in $vdir"; fi
+  grep -q '<video id="video" src="frames.mp4"' "$vdir/report.html" && ok "report.html has a player for frames.mp4" \
+    || bad "report.html of a video-only run has no <video> for frames.mp4"
+  chrome --virtual-time-budget=20000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom.html" 2>/dev/null
+  v=$(grep -o 'id="selftest">[^<]*' "$root/vdom.html" | sed 's/^id="selftest">//')
+  echo "  browser (video): $v"
+  case "$v" in
+    "SELFTEST PASS "*"video 320x240, 2.000 s"*) ok "in chromium: frames.mp4 decodes, 320x240, 2 s (20 frames at 10 fps)" ;;
+    *) bad "chromium self-test of the video page: '${v:-no verdict}'" ;;
+  esac
+  # a truncated frames.mp4 must fail it
+  head -c 2000 "$vdir/frames.mp4" >"$root/cut.mp4" && mv "$root/cut.mp4" "$vdir/frames.mp4"
+  chrome --virtual-time-budget=20000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom2.html" 2>/dev/null
+  grep -q 'SELFTEST FAIL.*video did not load' "$root/vdom2.html" && ok "a truncated frames.mp4 fails the self-test" \
+    || bad "a truncated video passed: $(grep -o 'id="selftest">[^<]*' "$root/vdom2.html")"
+else
+  bad "ffmpeg is not installed (scripts/setup.sh PACKAGES): the video page cannot be tested"
+fi
 
 # a screenshot, compared loosely (coarse luminance blocks) with the reference
 chrome --window-size=1200,1600 --hide-scrollbars --screenshot="$root/shot.png" "file://$page" >/dev/null 2>&1
