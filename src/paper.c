@@ -147,6 +147,14 @@ static int run_pronation(const char *dir, int g, PaperGeometryResult *r, ElbowEr
     double L0[3], dL = 0, p0 = s->pronation, p_peak = 0, p_5 = 0, t_back = -1, t50 = -1, t10 = -1;
     double T_pt = 0, T_other = 0, T_brd = 0;
     for (int j = 0; j < 3; j++) L0[j] = s->muscle[watch[j]].length;
+    /* every muscle's starting length, for "the nominal length"; the last time after the impulse
+     * that some muscle was off it by more than 1 mm or above 0.25 N */
+    double *Lstart = malloc((size_t)e.model->nmuscles * sizeof *Lstart), t_muscles_off = 5.0;
+    if (!Lstart) {
+        experiment_free(&e);
+        return elbow_fail(err, ELBOW_EXIT_INTERNAL, "paper-report: out of memory");
+    }
+    for (int i = 0; i < e.model->nmuscles; i++) Lstart[i] = s->muscle[i].length;
     for (long k = 0; k < e.nsteps; k++) {
         if ((rc = step(&e, err))) break;
         double q = s->pronation - p0;
@@ -158,6 +166,11 @@ static int run_pronation(const char *dir, int g, PaperGeometryResult *r, ElbowEr
             if (i != pt) T_other = fmax(T_other, s->muscle[i].tension);
         if (s->time <= 5.0 + 1e-9) p_5 = q;
         else {
+            for (int i = 0; i < e.model->nmuscles; i++)
+                if (fabs(s->muscle[i].length - Lstart[i]) > 1e-3 || s->muscle[i].tension > 0.25) {
+                    t_muscles_off = s->time;
+                    break;
+                }
             if (t_back < 0 && fabs(q) < DEG2RAD(1)) t_back = s->time - 5.0;
             if (t50 < 0 && q < 0.5 * p_5) t50 = s->time;
             if (t10 < 0 && q < 0.1 * p_5) t10 = s->time;
@@ -171,7 +184,10 @@ static int run_pronation(const char *dir, int g, PaperGeometryResult *r, ElbowEr
         r->value[PAPER_PRONATION_RETURN] = t_back >= 0 ? t_back : INFINITY;
         r->pronation_peak_deg = RAD2DEG(p_peak);
         r->pronation_decay_s = t50 >= 0 && t10 >= 0 ? (t10 - t50) / log(5.0) : NAN;
+        /* off at the last step: not back within the run */
+        r->pronation_muscles_back_s = t_muscles_off >= s->time - 1e-9 ? INFINITY : t_muscles_off - 5.0;
     }
+    free(Lstart);
     experiment_free(&e);
     return rc;
 }
@@ -278,6 +294,8 @@ void paper_report_print(FILE *f, const PaperReport *r, int markdown) {
 #define INFO(label, fmt, x) INFO_(label, fmt, x, 0)
     INFO("pronation experiment: largest pronation [deg]", "%.1f", pronation_peak_deg);
     INFO("pronation return: time constant (50 % to 10 %, over ln 5) [s]", "%.2f", pronation_decay_s);
+    INFO("pronation return: every muscle within 1 mm of its start length and at most 0.25 N, from the impulse's end [s]",
+         "%.2f", pronation_muscles_back_s);
     INFO_("combined (VII): first flexion-stop contact [s]", "%.2f", combined_flexion_stop_s, 1);
     INFO_("combined (VII): first pronation-stop contact [s]", "%.2f", combined_pronation_stop_s, 1);
     INFO("combined (VII): peak flexion [deg]", "%.1f", combined_peak_flexion_deg);

@@ -56,6 +56,9 @@ typedef struct {
     double pronation_peak_deg;        /* [deg] pronation experiment: largest pronation */
     double pronation_decay_s;         /* [s] its return: time from 50 % to 10 % of the value
                                          at 5 s, divided by ln 5 (an exponential's time constant) */
+    double pronation_muscles_back_s;  /* [s] from the impulse's end until every muscle stays within
+                                         1 mm of its starting length and at most 0.25 N (the paper's
+                                         words are about the muscles; INFINITY = not within the run) */
     double combined_peak_flexion_deg; /* [deg] combined experiment (section VII) */
     double combined_peak_flexion_s;   /* [s] when */
     double combined_peak_pronation_deg;

@@ -130,6 +130,14 @@ static int test_pronation_return_time_constant(void) {
         printf("  %s: return time constant %.3f s (B/Kpe = 0.6 s)\n", paper_geometry_names[g],
                g_report.geometry[g].pronation_decay_s);
         ENSURE_REL(g_report.geometry[g].pronation_decay_s, 120.0 / 200.0, 0.15);
+        /* by the muscles (1 mm, 0.25 N): no forearm muscle has a pronation moment arm near
+         * 5.7 cm, so 1 mm of length is more than 1 deg of pronation and the muscles are back
+         * before the angle is (a finite time, within the run) */
+        double muscles = g_report.geometry[g].pronation_muscles_back_s;
+        printf("  %s: muscles back (1 mm, 0.25 N) %.3f s, angle within 1 deg %.3f s\n", paper_geometry_names[g],
+               muscles, g_report.geometry[g].value[PAPER_PRONATION_RETURN]);
+        ENSURE(isfinite(muscles) && muscles > 0);
+        ENSURE(muscles < g_report.geometry[g].value[PAPER_PRONATION_RETURN]);
     }
     return 0;
 }
