@@ -526,12 +526,15 @@ static int run_model(const RunOptions *opt, ElbowModel *m, double t_setup, RunRe
     }
     if (pg.drawn) fprintf(stderr, "\r%110s\r", "");
     sim_measure_derived(s); /* the final state for the summary and metadata */
-    res->wall_seconds = run_now_seconds() - t0;
     /* the frames still being encoded */
     if (fw && frame_writer_finish(fw, err) && status != RUN_FAILED) {
         status = RUN_FAILED;
         snprintf(message, sizeof message, "rendering failed: %.500s", err->msg);
     }
+    /* the run's wall time (metadata run_wall_s): the steps, the rows and every PNG frame written
+     * (taken after the writer's threads have finished the last ones); not the video's finishing,
+     * the CSV's close or the figures */
+    res->wall_seconds = run_now_seconds() - t0;
     int png_written = fw != NULL && frame > 0; /* frames/ holds the frames */
     frame_writer_destroy(fw);
     fw = NULL;
