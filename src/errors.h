@@ -51,4 +51,21 @@ static inline int elbow_fail(ElbowError *e, int code, const char *fmt, ...) {
     return code;
 }
 
+/* writes a formatted message into a caller's buffer (if any) and returns 1, for the mesh, hull
+ * and mass-property modules, which report into char buffers: `return elbow_seterr(...)` */
+static inline int elbow_seterr(char *err, size_t errsz, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+static inline int elbow_seterr(char *err, size_t errsz, const char *fmt, ...) {
+    if (err && errsz > 0) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errsz, fmt, ap);
+        va_end(ap);
+    }
+    return 1;
+}
+
 #endif

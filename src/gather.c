@@ -59,7 +59,8 @@ static int read_summary(const char *path, Columns *cols, char **row, ElbowError 
     return 0;
 }
 
-static void csv_field(FILE *f, const char *s) {
+/* gather.h */
+void csv_write_field(FILE *f, const char *s) {
     if (!strpbrk(s, ",\"\r\n")) {
         fputs(s, f);
         return;
@@ -472,22 +473,22 @@ int gather_sweep(const char *dir, const GatherOptions *g, ElbowError *err) {
         fputs("run,folder,status", f);
         for (int k = 0; k < t.nkeys; k++) {
             fputc(',', f);
-            csv_field(f, t.keys[k]);
+            csv_write_field(f, t.keys[k]);
         }
         for (int c = 0; c < nc; c++) {
             fputc(',', f);
-            csv_field(f, cols.name[c]);
+            csv_write_field(f, cols.name[c]);
         }
         fputc('\n', f);
         for (long r = 0; r < t.nrows; r++) {
             fprintf(f, "%ld,%s,%s", r, t.folder[r], state_names[st[r]]);
             for (int k = 0; k < t.nkeys; k++) {
                 fputc(',', f);
-                csv_field(f, t.value[r * t.nkeys + k]);
+                csv_write_field(f, t.value[r * t.nkeys + k]);
             }
             for (int c = 0; c < nc; c++) {
                 fputc(',', f);
-                if (table[r * nc + c]) csv_field(f, table[r * nc + c]);
+                if (table[r * nc + c]) csv_write_field(f, table[r * nc + c]);
             }
             fputc('\n', f);
         }

@@ -17,6 +17,8 @@
 #ifndef ELBOW_GATHER_H
 #define ELBOW_GATHER_H
 
+#include <stdio.h>
+
 #include "errors.h"
 
 typedef struct {
@@ -28,5 +30,9 @@ typedef struct {
 } GatherOptions;
 
 int gather_sweep(const char *dir, const GatherOptions *g, ElbowError *err);
+
+/* writes s as one CSV field: as it is, or in double quotes (quotes doubled) when it holds a
+ * comma, a quote or a line break (RFC 4180); the sweep's design.csv and the gathered tables */
+void csv_write_field(FILE *f, const char *s);
 
 #endif

@@ -11,27 +11,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "errors.h"
 #include "vec3.h"
 
-static int seterr(char *err, size_t errsz, const char *fmt, ...) {
-    if (err && errsz > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return 1;
-}
 
 int hull_of_mesh(const Mesh *in, Mesh *out, char *err, size_t errsz) {
     memset(out, 0, sizeof *out);
-    if (!in || in->nvertices < 4) return seterr(err, errsz, "convex hull: needs at least 4 vertices, the mesh has %d",
+    if (!in || in->nvertices < 4) return elbow_seterr(err, errsz, "convex hull: needs at least 4 vertices, the mesh has %d",
                                                 in ? in->nvertices : 0);
     /* Qhull's messages go to a memory stream, quoted in ours */
     char *qmsg = NULL;
     size_t qlen = 0;
     FILE *qerr = open_memstream(&qmsg, &qlen);
-    if (!qerr) return seterr(err, errsz, "convex hull: out of memory");
+    if (!qerr) return elbow_seterr(err, errsz, "convex hull: out of memory");
     qhT qh_qh;
     qhT *qh = &qh_qh;
     qh_zero(qh, qerr);
@@ -44,7 +36,7 @@ int hull_of_mesh(const Mesh *in, Mesh *out, char *err, size_t errsz) {
         out->vertices = malloc((size_t)nv * 3 * sizeof *out->vertices);
         out->indices = malloc((size_t)nf * 3 * sizeof *out->indices);
         if (!newid || !out->vertices || !out->indices) {
-            fail = seterr(err, errsz, "convex hull: out of memory (%d facets)", nf);
+            fail = elbow_seterr(err, errsz, "convex hull: out of memory (%d facets)", nf);
         } else {
             for (int i = 0; i < in->nvertices; i++) newid[i] = -1;
             vertexT *vertex;
@@ -58,7 +50,7 @@ int hull_of_mesh(const Mesh *in, Mesh *out, char *err, size_t errsz) {
             facetT *facet;
             FORALLfacets {
                 if (!facet->simplicial || qh_setsize(qh, facet->vertices) != 3) {
-                    fail = seterr(err, errsz, "convex hull: a facet is not a triangle");
+                    fail = elbow_seterr(err, errsz, "convex hull: a facet is not a triangle");
                     break;
                 }
                 uint32_t t[3];
@@ -94,7 +86,7 @@ int hull_of_mesh(const Mesh *in, Mesh *out, char *err, size_t errsz) {
          * simplex is flat") */
         char *nl = qmsg ? strchr(qmsg, '\n') : NULL;
         if (nl) *nl = '\0';
-        fail = seterr(err, errsz, "convex hull failed (the points may be coplanar): %.300s",
+        fail = elbow_seterr(err, errsz, "convex hull failed (the points may be coplanar): %.300s",
                       qmsg && qmsg[0] ? qmsg : "Qhull error");
     }
     free(qmsg);

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "errors.h"
 #include "vec3.h"
 
 _Static_assert(sizeof(dTriIndex) == sizeof(uint32_t), "Mesh.indices must be usable as dTriIndex");
@@ -24,15 +25,6 @@ _Static_assert(sizeof(dReal) == sizeof(double), "elbowsim needs double-precision
 /* relative tolerance for the triangle inequality of principal moments (float-rounded meshes) */
 #define MASSPROPS_TRIANGLE_REL 1e-9
 
-static int seterr(char *err, size_t errsz, const char *fmt, ...) {
-    if (err && errsz > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return 1;
-}
 
 /* volume and centroid of the solid bounded by the mesh (divergence theorem, tetrahedra to
  * vertex 0); returns the signed volume */
@@ -99,41 +91,41 @@ void massprops_principal(const MassProps *p, double moments[3]) {
 /* checks that p is a physical rigid body; returns 0 or writes why into err */
 static int check_physical(const MassProps *p, char *err, size_t errsz) {
     if (!(isfinite(p->mass) && p->mass > 0.0))
-        return seterr(err, errsz, "mass %.6g kg is not positive (mesh inverted or not closed?)", p->mass);
+        return elbow_seterr(err, errsz, "mass %.6g kg is not positive (mesh inverted or not closed?)", p->mass);
     for (int k = 0; k < 6; k++)
-        if (!isfinite(p->inertia[k])) return seterr(err, errsz, "inertia is not finite");
+        if (!isfinite(p->inertia[k])) return elbow_seterr(err, errsz, "inertia is not finite");
     double e[3];
     massprops_principal(p, e);
     if (!(e[0] > 0.0))
-        return seterr(err, errsz, "inertia is not positive definite (principal moments %.6g %.6g %.6g kg m^2)",
+        return elbow_seterr(err, errsz, "inertia is not positive definite (principal moments %.6g %.6g %.6g kg m^2)",
                       e[0], e[1], e[2]);
     if (!(e[0] + e[1] >= e[2] * (1.0 - MASSPROPS_TRIANGLE_REL)))
-        return seterr(err, errsz,
+        return elbow_seterr(err, errsz,
                       "principal moments %.6g %.6g %.6g kg m^2 violate the triangle inequality I1 + I2 >= I3",
                       e[0], e[1], e[2]);
     dMass dm;
     massprops_to_dmass(p, &dm);
-    if (!dMassCheck(&dm)) return seterr(err, errsz, "ODE dMassCheck rejects the mass parameters");
+    if (!dMassCheck(&dm)) return elbow_seterr(err, errsz, "ODE dMassCheck rejects the mass parameters");
     return 0;
 }
 
 int massprops_from_mesh(const Mesh *m, double density, MassProps *out, char *err, size_t errsz) {
     if (err && errsz) err[0] = '\0';
-    if (!out) return seterr(err, errsz, "massprops: no output given");
+    if (!out) return elbow_seterr(err, errsz, "massprops: no output given");
     memset(out, 0, sizeof *out);
     if (!(isfinite(density) && density > 0.0))
-        return seterr(err, errsz, "massprops: density must be finite and > 0 (got %g kg/m^3)", density);
+        return elbow_seterr(err, errsz, "massprops: density must be finite and > 0 (got %g kg/m^3)", density);
     if (!m || !m->vertices || !m->indices || m->nvertices <= 0 || m->ntriangles <= 0)
-        return seterr(err, errsz, "massprops: mesh is empty");
+        return elbow_seterr(err, errsz, "massprops: mesh is empty");
 
     double c[3];
     double vol = mesh_volume_centroid(m, c);
     if (!(vol > 0.0))
-        return seterr(err, errsz, "massprops: mesh volume %.6g m^3 is not positive (inverted or open mesh)", vol);
+        return elbow_seterr(err, errsz, "massprops: mesh volume %.6g m^3 is not positive (inverted or open mesh)", vol);
 
     size_t nv = (size_t)m->nvertices;
     double *shifted = malloc(nv * 3 * sizeof *shifted);
-    if (!shifted) return seterr(err, errsz, "massprops: out of memory (%zu vertices)", nv);
+    if (!shifted) return elbow_seterr(err, errsz, "massprops: out of memory (%zu vertices)", nv);
     for (size_t i = 0; i < nv; i++) v3_sub(&shifted[3 * i], &m->vertices[3 * i], c);
 
     /* ODE keeps pointers to shifted/indices: destroy geom and data before freeing them */
@@ -168,23 +160,23 @@ int massprops_from_mesh(const Mesh *m, double density, MassProps *out, char *err
         char why[256];
         snprintf(why, sizeof why, "%s", err ? err : "");
         memset(out, 0, sizeof *out);
-        return seterr(err, errsz, "massprops: %s", why);
+        return elbow_seterr(err, errsz, "massprops: %s", why);
     }
     return 0;
 }
 
 int massprops_from_mesh_mass(const Mesh *m, double mass, MassProps *out, char *err, size_t errsz) {
     if (err && errsz) err[0] = '\0';
-    if (!out) return seterr(err, errsz, "massprops: no output given");
+    if (!out) return elbow_seterr(err, errsz, "massprops: no output given");
     memset(out, 0, sizeof *out);
     if (!(isfinite(mass) && mass > 0.0))
-        return seterr(err, errsz, "massprops: mass must be finite and > 0 (got %g kg)", mass);
+        return elbow_seterr(err, errsz, "massprops: mass must be finite and > 0 (got %g kg)", mass);
     if (!m || !m->vertices || !m->indices || m->nvertices <= 0 || m->ntriangles <= 0)
-        return seterr(err, errsz, "massprops: mesh is empty");
+        return elbow_seterr(err, errsz, "massprops: mesh is empty");
     double c[3];
     double vol = mesh_volume_centroid(m, c); /* the same sum as mesh_signed_volume (mesh.c) */
     if (!(vol > 0.0))
-        return seterr(err, errsz, "massprops: mesh volume %.6g m^3 is not positive (inverted or open mesh)", vol);
+        return elbow_seterr(err, errsz, "massprops: mesh volume %.6g m^3 is not positive (inverted or open mesh)", vol);
     if (massprops_from_mesh(m, mass / vol, out, err, errsz)) return 1;
     /* make the total exact (ODE's volume differs from ours by rounding) */
     double s = mass / out->mass;

@@ -35,6 +35,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "errors.h"
 #include "vec3.h"
 
 /* a triangle is degenerate when |(b-a) x (c-a)| <= MESH_DEGENERATE_REL * (longest edge)^2,
@@ -43,16 +44,6 @@
 /* |volume| <= MESH_ZERO_VOLUME_REL * (bbox diagonal)^3 counts as zero volume */
 #define MESH_ZERO_VOLUME_REL 1e-9
 
-/* writes a formatted message into err (if any); always returns 1 so callers can `return seterr(...)` */
-static int seterr(char *err, size_t errsz, const char *fmt, ...) {
-    if (err && errsz > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return 1;
-}
 
 /* mesh_placement_default and mesh_free: mesh_data.c (core layer, no assimp) */
 
@@ -177,29 +168,29 @@ static int read_mesh_file(const char *path, char **out, size_t *len, char *err, 
     *out = NULL;
     *len = 0;
     int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-    if (fd < 0) return seterr(err, errsz, "mesh '%s': cannot open file: %s", path, strerror(errno));
+    if (fd < 0) return elbow_seterr(err, errsz, "mesh '%s': cannot open file: %s", path, strerror(errno));
     struct stat st;
     if (fstat(fd, &st) != 0) {
         int e = errno;
         close(fd);
-        return seterr(err, errsz, "mesh '%s': cannot read file: %s", path, strerror(e));
+        return elbow_seterr(err, errsz, "mesh '%s': cannot read file: %s", path, strerror(e));
     }
     if (!S_ISREG(st.st_mode)) {
         close(fd);
-        return seterr(err, errsz, "mesh '%s': is %s; mesh files must be regular files", path,
+        return elbow_seterr(err, errsz, "mesh '%s': is %s; mesh files must be regular files", path,
                       S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
                       : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" : "not a regular file");
     }
     if (st.st_size > (off_t)MESH_MAX_BYTES) {
         close(fd);
-        return seterr(err, errsz, "mesh '%s': %lld bytes; mesh files are limited to %lld MiB", path,
+        return elbow_seterr(err, errsz, "mesh '%s': %lld bytes; mesh files are limited to %lld MiB", path,
                       (long long)st.st_size, (long long)(MESH_MAX_BYTES >> 20));
     }
     size_t cap = (size_t)st.st_size + 1, n = 0;
     char *buf = malloc(cap);
     if (!buf) {
         close(fd);
-        return seterr(err, errsz, "mesh '%s': out of memory (%lld bytes)", path, (long long)st.st_size);
+        return elbow_seterr(err, errsz, "mesh '%s': out of memory (%lld bytes)", path, (long long)st.st_size);
     }
     for (;;) { /* up to the size fstat gave + 1 byte: a file that grows meanwhile is cut there */
         ssize_t r = read(fd, buf + n, cap - n);
@@ -208,7 +199,7 @@ static int read_mesh_file(const char *path, char **out, size_t *len, char *err, 
             int e = errno;
             close(fd);
             free(buf);
-            return seterr(err, errsz, "mesh '%s': cannot read file: %s", path, strerror(e));
+            return elbow_seterr(err, errsz, "mesh '%s': cannot read file: %s", path, strerror(e));
         }
         if (r == 0 || (n += (size_t)r) == cap) break;
     }
@@ -310,14 +301,14 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                 while (pos < len && (t[pos] == ' ' || t[pos] == '\t')) pos++;
                 if (pos + 1 < len && t[pos] == '\r' && t[pos + 1] == '\n') pos++;
                 if (pos < len && t[pos] != '\n')
-                    return seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f: more values on its line than the "
+                    return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f: more values on its line than the "
                                               "header declares, or a stray byte", path, el[e].name, i - 1);
                 if (pos < len) pos++;
             } else if (!binary && e > 0) {
                 while (pos < len && (t[pos] == ' ' || t[pos] == '\t')) pos++;
                 if (pos + 1 < len && t[pos] == '\r' && t[pos + 1] == '\n') pos++;
                 if (pos < len && t[pos] != '\n')
-                    return seterr(err, errsz, "mesh '%s': PLY element '%s': more values on its last line than the "
+                    return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s': more values on its last line than the "
                                               "header declares, or a stray byte", path, el[e - 1].name);
                 if (pos < len) pos++;
             }
@@ -335,7 +326,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                         pos += (size_t)cs;
                         int neg = el[e].props[k].count_signed && (v >> (8 * cs - 1)) & 1;
                         if (neg)
-                            return seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f has a negative list count",
+                            return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f has a negative list count",
                                           path, el[e].name, i);
                         items = (double)v;
                     } else {
@@ -348,7 +339,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                         char *end = NULL;
                         items = strtod(num, &end);
                         if (*end || !(items >= 0) || items != floor(items))
-                            return seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f has an invalid list count '%s'",
+                            return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f has an invalid list count '%s'",
                                           path, el[e].name, i, num);
                     }
                 }
@@ -356,7 +347,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                     double bytes = items * el[e].props[k].size;
                     if (bytes > (double)(len - pos)) {
                         if (el[e].props[k].list)
-                            return seterr(err, errsz,
+                            return elbow_seterr(err, errsz,
                                           "mesh '%s': PLY element '%s' %.0f: a list of %.0f entries runs past the end "
                                           "of the file (%zu bytes left)",
                                           path, el[e].name, i, items, len - pos);
@@ -365,7 +356,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                     pos += (size_t)bytes;
                 } else {
                     if (items * 2.0 > (double)(len - pos) + 1.0)
-                        return seterr(err, errsz,
+                        return elbow_seterr(err, errsz,
                                       "mesh '%s': PLY element '%s' %.0f: a list of %.0f entries runs past the end "
                                       "of the file (%zu bytes left)",
                                       path, el[e].name, i, items, len - pos);
@@ -373,7 +364,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                         size_t s0 = ply_ascii_value(t, len, &pos);
                         if (pos == s0) goto short_file;
                         if (!ply_ascii_number_ok(t, s0, pos))
-                            return seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f: '%.*s' is not a number", path,
+                            return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f: '%.*s' is not a number", path,
                                           el[e].name, i, (int)(pos - s0 < 24 ? pos - s0 : 24), t + s0);
                     }
                 }
@@ -382,7 +373,7 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
     }
     return 0;
 short_file:
-    return seterr(err, errsz, "mesh '%s': PLY body ends before the data its header describes", path);
+    return elbow_seterr(err, errsz, "mesh '%s': PLY body ends before the data its header describes", path);
 }
 
 /* A PLY header's element counts against the data that follows end_header: each element
@@ -415,14 +406,14 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
         for (size_t q = pos; q < headlen && t[q] != '\n'; q++) {
             unsigned char c = (unsigned char)t[q];
             if (c >= 0x7f || (c < 0x20 && c != '\t' && c != '\r'))
-                return seterr(err, errsz, "mesh '%s': PLY header holds a byte 0x%02x that is not printable ASCII",
+                return elbow_seterr(err, errsz, "mesh '%s': PLY header holds a byte 0x%02x that is not printable ASCII",
                               path, c);
         }
         /* every header line starts with its keyword: assimp does not read a line that starts
          * with blanks ("\r\t\r...end_header") as this check would, and crashed on one
          * (tests/fuzz/fuzz_mesh_header: header-assimp-ply-blank-line-segv) */
         if (pos >= headlen || !isalpha((unsigned char)t[pos]))
-            return seterr(err, errsz, "mesh '%s': a PLY header line must start with its keyword (format, element, "
+            return elbow_seterr(err, errsz, "mesh '%s': a PLY header line must start with its keyword (format, element, "
                                       "property, comment, obj_info, end_header), not a blank or an empty line", path);
         const char *tok;
         size_t n = line_token(t, headlen, &pos, &tok);
@@ -430,14 +421,14 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
             int has_vertex = 0;
             for (int e = 0; e < nel; e++) has_vertex |= !strcmp(el[e].name, "vertex") && el[e].count > 0;
             if (!has_vertex)
-                return seterr(err, errsz, "mesh '%s': PLY header declares no vertices (no 'element vertex N', N > 0)",
+                return elbow_seterr(err, errsz, "mesh '%s': PLY header declares no vertices (no 'element vertex N', N > 0)",
                               path);
             while (pos < len && t[pos] != '\n') pos++;
             if (pos < len) pos++;
             if (have_element) PLY_ADD_ELEMENT_();
             double have = (double)(len - pos);
             if (need > have)
-                return seterr(err, errsz,
+                return elbow_seterr(err, errsz,
                               "mesh '%s': PLY header promises more data than the file holds (at least %.0f "
                               "bytes of elements, %.0f bytes after the header; element '%s' count %.0f)",
                               path, need, have, worst_name, worst_count);
@@ -454,7 +445,7 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
              * garbled "binary_little_endia?" made it reserve 8.6 GB (tests/fuzz/fuzz_mesh_header:
              * header-assimp-ply-bad-format-oom) */
             if ((!ascii && !binary) || !tok_is(ver, nv, "1.0"))
-                return seterr(err, errsz, "mesh '%s': PLY format line must be 'format ascii|binary_little_endian|"
+                return elbow_seterr(err, errsz, "mesh '%s': PLY format line must be 'format ascii|binary_little_endian|"
                                           "binary_big_endian 1.0'", path);
         } else if (tok_is(tok, n, "obj_info")) {
             /* assimp ends an element's properties at an obj_info line (a property after it is not
@@ -463,12 +454,12 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
         } else if (tok_is(tok, n, "comment") || (tok_is(tok, n, "ply") && pos <= 4)) {
             /* nothing to check */
         } else if (n && !tok_is(tok, n, "element") && !tok_is(tok, n, "property")) {
-            return seterr(err, errsz, "mesh '%s': unknown PLY header line starting '%.*s' (expected format, "
+            return elbow_seterr(err, errsz, "mesh '%s': unknown PLY header line starting '%.*s' (expected format, "
                                       "element, property, comment, obj_info or end_header)", path, (int)(n < 24 ? n : 24), tok);
         } else if (tok_is(tok, n, "property") && !have_element) {
-            return seterr(err, errsz, "mesh '%s': PLY property before any element", path);
+            return elbow_seterr(err, errsz, "mesh '%s': PLY property before any element", path);
         } else if (tok_is(tok, n, "property") && props_closed) {
-            return seterr(err, errsz, "mesh '%s': PLY property after an obj_info line: properties must follow "
+            return elbow_seterr(err, errsz, "mesh '%s': PLY property after an obj_info line: properties must follow "
                                       "their element (move obj_info before the elements)", path);
         } else if (tok_is(tok, n, "element")) {
             if (have_element) PLY_ADD_ELEMENT_();
@@ -477,7 +468,7 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
             elem_min = 0.0;
             n = line_token(t, headlen, &pos, &tok);
             if (!ply_name_ok(tok, n))
-                return seterr(err, errsz, "mesh '%s': PLY element name '%.*s' is not a name (a letter, then letters, "
+                return elbow_seterr(err, errsz, "mesh '%s': PLY element name '%.*s' is not a name (a letter, then letters, "
                                           "digits or '_', at most 31)", path, (int)(n < 40 ? n : 40), tok);
             snprintf(ename, sizeof ename, "%.*s", (int)(n < 31 ? n : 31), tok);
             n = line_token(t, headlen, &pos, &tok);
@@ -487,16 +478,16 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
             count = strtod(num, &end);
             const char *extra_e;
             if (!n || *end || !(count >= 0) || count != floor(count) || line_token(t, headlen, &pos, &extra_e))
-                return seterr(err, errsz, "mesh '%s': PLY element '%s' has no valid count", path, ename);
+                return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' has no valid count", path, ename);
             if (nel >= PLY_MAX_ELEMENTS)
-                return seterr(err, errsz, "mesh '%s': more than %d elements in the PLY header", path, PLY_MAX_ELEMENTS);
+                return elbow_seterr(err, errsz, "mesh '%s': more than %d elements in the PLY header", path, PLY_MAX_ELEMENTS);
             memset(&el[nel], 0, sizeof el[nel]);
             memcpy(el[nel].name, ename, sizeof el[nel].name);
             el[nel++].count = count;
         } else if (tok_is(tok, n, "property") && have_element) {
             PlyElement *pe = &el[nel - 1];
             if (pe->nprops >= PLY_MAX_PROPS)
-                return seterr(err, errsz, "mesh '%s': more than %d properties of PLY element '%s'", path,
+                return elbow_seterr(err, errsz, "mesh '%s': more than %d properties of PLY element '%s'", path,
                               PLY_MAX_PROPS, pe->name);
             int k = pe->nprops++;
             n = line_token(t, headlen, &pos, &tok);
@@ -515,10 +506,10 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
             const char *pname, *extra;
             size_t npn = line_token(t, headlen, &pos, &pname), nex = line_token(t, headlen, &pos, &extra);
             if (!ply_name_ok(pname, npn) || nex)
-                return seterr(err, errsz, "mesh '%s': PLY element '%s': a property line is 'property <type> <name>' "
+                return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s': a property line is 'property <type> <name>' "
                                           "or 'property list <type> <type> <name>'", path, pe->name);
             if (!pe->props[k].size || (pe->props[k].list && !pe->props[k].count_size))
-                return seterr(err, errsz, "mesh '%s': PLY element '%s': unknown property type", path, pe->name);
+                return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s': unknown property type", path, pe->name);
         }
         /* header lines end at '\n' only ('\r' before it is blank): "...\rend_header" is not
          * an end_header line for assimp either, whose header parser then never ends
@@ -527,7 +518,7 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
         if (pos < headlen) pos++;
     }
 #undef PLY_ADD_ELEMENT_
-    return seterr(err, errsz, "mesh '%s': PLY header without an end_header line", path);
+    return elbow_seterr(err, errsz, "mesh '%s': PLY header without an end_header line", path);
 }
 
 /* An OFF header ("[ST][C][N][4][n]OFF", then vertex, face and edge counts, '#' comments
@@ -558,7 +549,7 @@ static int check_off(const char *path, const char *t, size_t len, char *err, siz
         double v = 0;
         for (size_t k = 0; k < n; k++) {
             if (!isdigit((unsigned char)t[s + k]))
-                return seterr(err, errsz, "mesh '%s': OFF header: the %s count '%.*s' is not a whole number", path,
+                return elbow_seterr(err, errsz, "mesh '%s': OFF header: the %s count '%.*s' is not a whole number", path,
                               got ? "face" : "vertex", (int)(n < 40 ? n : 40), t + s);
             v = 10.0 * v + (t[s + k] - '0');
         }
@@ -567,7 +558,7 @@ static int check_off(const char *path, const char *t, size_t len, char *err, siz
     if (got < 2) return 0;
     double need = 6.0 * counts[0] + 2.0 * counts[1], have = (double)(len - pos);
     if (need > have)
-        return seterr(err, errsz,
+        return elbow_seterr(err, errsz,
                       "mesh '%s': OFF header promises %.0f vertices and %.0f faces (at least %.0f bytes), "
                       "but only %.0f bytes follow",
                       path, counts[0], counts[1], need, have);
@@ -586,9 +577,9 @@ static int check_stl(const char *path, const char *t, size_t len, char *err, siz
     }
     if (len >= 5 && !memcmp(t, "solid", 5) && (len < 84 || 84 + 50 * count != len)) return 0;
     if (len < 84)
-        return seterr(err, errsz, "mesh '%s': binary STL shorter than its 84-byte header (%zu bytes)", path, len);
+        return elbow_seterr(err, errsz, "mesh '%s': binary STL shorter than its 84-byte header (%zu bytes)", path, len);
     if (84 + 50 * count > len)
-        return seterr(err, errsz,
+        return elbow_seterr(err, errsz,
                       "mesh '%s': binary STL header says %llu triangles (%llu bytes) but the file has %zu bytes",
                       path, (unsigned long long)count, (unsigned long long)(84 + 50 * count), len);
     return 0;
@@ -691,16 +682,16 @@ static void import_heap_prepare(void) {
 
 int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char *err, size_t errsz) {
     if (err && errsz) err[0] = '\0';
-    if (!out) return seterr(err, errsz, "mesh_load: no output Mesh given");
+    if (!out) return elbow_seterr(err, errsz, "mesh_load: no output Mesh given");
     memset(out, 0, sizeof *out);
-    if (!path || !path[0]) return seterr(err, errsz, "mesh_load: empty file name");
+    if (!path || !path[0]) return elbow_seterr(err, errsz, "mesh_load: empty file name");
 
     MeshPlacement pl = placement ? *placement : mesh_placement_default();
     if (!(isfinite(pl.scale) && pl.scale > 0.0))
-        return seterr(err, errsz, "mesh '%s': scale must be finite and > 0 (got %g)", path, pl.scale);
+        return elbow_seterr(err, errsz, "mesh '%s': scale must be finite and > 0 (got %g)", path, pl.scale);
     for (int k = 0; k < 3; k++)
         if (!isfinite(pl.translation[k]) || !isfinite(pl.rotation_deg[k]))
-            return seterr(err, errsz, "mesh '%s': placement translation/rotation must be finite", path);
+            return elbow_seterr(err, errsz, "mesh '%s': placement translation/rotation must be finite", path);
 
     /* our own read first: assimp's message for a missing file is vague, and every count in
      * a header is checked against the size before assimp allocates anything for it */
@@ -709,7 +700,7 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     if (read_mesh_file(path, &data, &len, err, errsz)) return 1;
     if (len == 0) {
         free(data);
-        return seterr(err, errsz, "mesh '%s': file is empty", path);
+        return elbow_seterr(err, errsz, "mesh '%s': file is empty", path);
     }
     const char *ext = path_ext(path);
     int bad = 0;
@@ -718,10 +709,10 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
      * whatever assimp would read as PLY, and a .ply file must start with the magic */
     if (len >= 3 && !strncasecmp(data, "ply", 3)) {
         if (memcmp(data, "ply", 3) || (len > 3 && data[3] != '\n' && data[3] != '\r'))
-            bad = seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
+            bad = elbow_seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
         else bad = check_ply(path, data, len, err, errsz);
     } else if (!strcasecmp(ext, "ply")) {
-        bad = seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
+        bad = elbow_seterr(err, errsz, "mesh '%s': not a PLY file: its first line must be 'ply'", path);
     }
     if (!bad && !strcasecmp(ext, "stl")) bad = check_stl(path, data, len, err, errsz);
     if (!bad && !strcasecmp(ext, "off"))
@@ -742,8 +733,8 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     const struct aiScene *sc = aiImportFileEx(path, aiProcess_ValidateDataStructure, &io);
     free(data); /* assimp has closed the file: the scene holds copies */
     if (!sc && strstr(aiGetErrorString(), "mNumMeshes is 0")) /* the validation's words for it */
-        return seterr(err, errsz, "mesh '%s': file contains no meshes", path);
-    if (!sc) return seterr(err, errsz, "mesh '%s': unreadable or unsupported format (assimp: %s)", path,
+        return elbow_seterr(err, errsz, "mesh '%s': file contains no meshes", path);
+    if (!sc) return elbow_seterr(err, errsz, "mesh '%s': unreadable or unsupported format (assimp: %s)", path,
                            aiGetErrorString());
     for (unsigned i = 0; i < sc->mNumMeshes; i++) {
         const struct aiMesh *am = sc->mMeshes[i];
@@ -753,7 +744,7 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
             for (unsigned k = 0; !bad && k < face->mNumIndices; k++) bad = face->mIndices[k] >= am->mNumVertices;
             if (bad) {
                 aiReleaseImport(sc);
-                return seterr(err, errsz, "mesh '%s': broken file: face %u of mesh %u has no or out-of-range vertex indices",
+                return elbow_seterr(err, errsz, "mesh '%s': broken file: face %u of mesh %u has no or out-of-range vertex indices",
                               path, f, i);
             }
         }
@@ -762,10 +753,10 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
      * in a fraction of the time (1M triangles: 3.1 s -> 1.9 s for OBJ, 2.4 s -> 0.5 s PLY) */
     const unsigned flags = aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType;
     sc = aiApplyPostProcessing(sc, flags);
-    if (!sc) return seterr(err, errsz, "mesh '%s': assimp post-processing failed (%s)", path, aiGetErrorString());
+    if (!sc) return elbow_seterr(err, errsz, "mesh '%s': assimp post-processing failed (%s)", path, aiGetErrorString());
     if (sc->mNumMeshes == 0 || !sc->mMeshes) {
         aiReleaseImport(sc);
-        return seterr(err, errsz, "mesh '%s': file contains no meshes", path);
+        return elbow_seterr(err, errsz, "mesh '%s': file contains no meshes", path);
     }
 
     /* count triangle faces (points and lines are skipped) */
@@ -781,12 +772,12 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     if (nt == 0) {
         unsigned nmeshes = sc->mNumMeshes; /* read before the release: sc is freed there */
         aiReleaseImport(sc);
-        return seterr(err, errsz, "mesh '%s': file contains no triangles (%u mesh(es) of points/lines only)",
+        return elbow_seterr(err, errsz, "mesh '%s': file contains no triangles (%u mesh(es) of points/lines only)",
                       path, nmeshes);
     }
     if (nv >= (size_t)INT32_MAX || nt * 3 >= (size_t)INT32_MAX) {
         aiReleaseImport(sc);
-        return seterr(err, errsz, "mesh '%s': too large (%zu vertices, %zu triangles)", path, nv, nt);
+        return elbow_seterr(err, errsz, "mesh '%s': too large (%zu vertices, %zu triangles)", path, nv, nt);
     }
 
     out->vertices = malloc(nv * 3 * sizeof *out->vertices);
@@ -794,7 +785,7 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     if (!out->vertices || !out->indices) {
         aiReleaseImport(sc);
         mesh_free(out);
-        return seterr(err, errsz, "mesh '%s': out of memory (%zu vertices, %zu triangles)", path, nv, nt);
+        return elbow_seterr(err, errsz, "mesh '%s': out of memory (%zu vertices, %zu triangles)", path, nv, nt);
     }
 
     double R[9];
@@ -819,7 +810,7 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
                 if (face->mIndices[k] >= am->mNumVertices) { /* never trust an importer's indices */
                     aiReleaseImport(sc);
                     mesh_free(out);
-                    return seterr(err, errsz, "mesh '%s': face %u has vertex index %u out of range (%u vertices)",
+                    return elbow_seterr(err, errsz, "mesh '%s': face %u has vertex index %u out of range (%u vertices)",
                                   path, f, face->mIndices[k], am->mNumVertices);
                 }
                 out->indices[3 * tcount + (size_t)k] = (uint32_t)(vbase + face->mIndices[k]);
@@ -835,11 +826,11 @@ int mesh_load(const char *path, const MeshPlacement *placement, Mesh *out, char 
     for (size_t i = 0; i < nv * 3; i++)
         if (!isfinite(out->vertices[i])) {
             mesh_free(out);
-            return seterr(err, errsz, "mesh '%s': vertex %zu has a non-finite coordinate", path, i / 3);
+            return elbow_seterr(err, errsz, "mesh '%s': vertex %zu has a non-finite coordinate", path, i / 3);
         }
     if (weld_vertices(out) || compute_normals_bbox(out)) {
         mesh_free(out);
-        return seterr(err, errsz, "mesh '%s': out of memory", path);
+        return elbow_seterr(err, errsz, "mesh '%s': out of memory", path);
     }
     return 0;
 }
@@ -930,12 +921,12 @@ int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz) {
     memset(d, 0, sizeof *d);
     if (err && errsz) err[0] = '\0';
     if (!m || !m->vertices || !m->indices || m->nvertices <= 0 || m->ntriangles <= 0)
-        return seterr(err, errsz, "mesh is empty (no vertices or no triangles)");
-    if (m->nvertices >= INT32_MAX) return seterr(err, errsz, "mesh has too many vertices (%d)", m->nvertices);
+        return elbow_seterr(err, errsz, "mesh is empty (no vertices or no triangles)");
+    if (m->nvertices >= INT32_MAX) return elbow_seterr(err, errsz, "mesh has too many vertices (%d)", m->nvertices);
     size_t nt = (size_t)m->ntriangles, ne = 3 * nt;
     for (size_t k = 0; k < ne; k++)
         if (m->indices[k] >= (uint32_t)m->nvertices)
-            return seterr(err, errsz, "triangle %zu has vertex index %u out of range (%d vertices)", k / 3,
+            return elbow_seterr(err, errsz, "triangle %zu has vertex index %u out of range (%d vertices)", k / 3,
                           m->indices[k], m->nvertices);
 
     /* degenerate triangles: repeated index or (near-)zero area */
@@ -961,7 +952,7 @@ int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz) {
     if (!keys || !tmp) {
         free(keys);
         free(tmp);
-        return seterr(err, errsz, "mesh check: out of memory (%zu triangles)", nt);
+        return elbow_seterr(err, errsz, "mesh check: out of memory (%zu triangles)", nt);
     }
     size_t nk = 0;
     for (size_t t = 0; t < nt; t++)
@@ -991,7 +982,7 @@ int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz) {
 
     /* duplicated triangles (the same three vertices, in any order: a doubled shell) */
     uint32_t *tri = malloc(ne * sizeof *tri);
-    if (!tri) return seterr(err, errsz, "mesh check: out of memory (%zu triangles)", nt);
+    if (!tri) return elbow_seterr(err, errsz, "mesh check: out of memory (%zu triangles)", nt);
     for (size_t t = 0; t < nt; t++) {
         uint32_t a = m->indices[3 * t], b = m->indices[3 * t + 1], c = m->indices[3 * t + 2], x;
         if (a > b) x = a, a = b, b = x;
@@ -1004,7 +995,7 @@ int mesh_defects(const Mesh *m, MeshDefects *d, char *err, size_t errsz) {
         if (!tri_key_cmp(&tri[3 * t], &tri[3 * (t - 1)])) d->duplicate_triangles++;
     free(tri);
     long shells = count_shells(m);
-    if (shells < 0) return seterr(err, errsz, "mesh check: out of memory (%d vertices)", m->nvertices);
+    if (shells < 0) return elbow_seterr(err, errsz, "mesh check: out of memory (%d vertices)", m->nvertices);
     d->shells = (size_t)shells;
 
     /* volume: only meaningful for a closed, consistently wound surface */
@@ -1057,6 +1048,6 @@ int mesh_check_solid(const Mesh *m, char *err, size_t errsz) {
     if (!mesh_defects_any(&d)) return 0;
     char buf[512];
     mesh_defects_text(&d, buf, sizeof buf);
-    return seterr(err, errsz, "mesh is not a valid closed solid (%d vertices, %d triangles): %s", m->nvertices,
+    return elbow_seterr(err, errsz, "mesh is not a valid closed solid (%d vertices, %d triangles): %s", m->nvertices,
                   m->ntriangles, buf);
 }

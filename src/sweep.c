@@ -138,25 +138,12 @@ void sweep_design_folder(const SweepDesign *d, long r, char *out, size_t cap) {
     else snprintf(out, cap, "run_%05ld", r);
 }
 
-/* a CSV field, quoted when it holds a separator, a quote or a line break */
-static void csv_field(FILE *f, const char *s) {
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"') fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
-}
 
 int sweep_design_write_csv(const SweepDesign *d, FILE *f) {
     fputs("run,folder", f);
     for (int k = 0; k < d->nkeys; k++) {
         fputc(',', f);
-        csv_field(f, d->def->keys[k].key);
+        csv_write_field(f, d->def->keys[k].key);
     }
     fputc('\n', f);
     char v[ELBOW_SWEEP_VALUE_MAX + 8], folder[160];
@@ -166,7 +153,7 @@ int sweep_design_write_csv(const SweepDesign *d, FILE *f) {
         for (int k = 0; k < d->nkeys; k++) {
             sweep_design_value(d, r, k, v, sizeof v);
             fputc(',', f);
-            csv_field(f, v);
+            csv_write_field(f, v);
         }
         fputc('\n', f);
     }
