@@ -825,6 +825,39 @@ static int test_attachments_on_bones(void) {
     return 0;
 }
 
+/* the shipped hand meets the distal radius across a joint space: the carpus's vertices come
+ * within 0.5-2.5 mm of the radius's surface (tools/meshgen.c cuts it JOINT_GAP = 1.2 mm from
+ * the radius's field), and neither mesh has a vertex inside the other (winding number ~0).
+ * Until issue 13's follow-up the carpus ended 6.5 mm short of the radius: the hand floated
+ * below the forearm in every frame. */
+static int test_hand_meets_radius(void) {
+    dInitODE2(0);
+    Mesh radius, hand;
+    char err[512];
+    ENSURE(mesh_load("meshes/radius.obj", NULL, &radius, err, sizeof err) == 0);
+    ENSURE(mesh_load("meshes/hand.obj", NULL, &hand, err, sizeof err) == 0);
+    double gap = HUGE_VAL, inside = 0;
+    for (int i = 0; i < hand.nvertices; i++) {
+        const double *p = &hand.vertices[3 * (size_t)i];
+        if (p[1] < -0.262) continue; /* the carpus's top, under the radius */
+        gap = fmin(gap, point_mesh_distance(&radius, p));
+        inside = fmax(inside, fabs(winding_number(&radius, p)));
+    }
+    for (int i = 0; i < radius.nvertices; i++) {
+        const double *p = &radius.vertices[3 * (size_t)i];
+        if (p[1] > -0.235) continue; /* the distal radius */
+        inside = fmax(inside, fabs(winding_number(&hand, p)));
+    }
+    printf("  hand to radius: %.2f mm; largest |winding number| of one mesh's vertex in the other %.2g\n", 1000 * gap,
+           inside);
+    mesh_free(&radius);
+    mesh_free(&hand);
+    dCloseODE();
+    ENSURE(gap >= 0.0005 && gap <= 0.0025);
+    ENSURE(inside < 0.01);
+    return 0;
+}
+
 TEST_MAIN(test_box_closed_form, test_stl_corners_welded, test_prism_cylinder, test_rejects_bad_meshes, test_millimetre_scale,
           test_massprops_add_and_scale, test_shipped_meshes, test_header_counts_checked_against_size,
-          test_special_files_refused, test_attachments_on_bones)
+          test_special_files_refused, test_attachments_on_bones, test_hand_meets_radius)

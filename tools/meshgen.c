@@ -219,7 +219,7 @@ static double f_radius(V3 p) {
  * valid closed solid and its volume the sum of theirs). Anatomical position: palm anterior
  * (+x), fingers hanging (-y) and slightly flexed, thumb lateral (+z) and anterior. */
 static double f_palm_raw(V3 p) {
-    double d = sd_roundbox(p, v3(0.001, -0.272, 0.006), v3(0.013, 0.016, 0.030), 0.010);          /* carpus */
+    double d = sd_roundbox(p, v3(0.001, -0.269, 0.006), v3(0.013, 0.019, 0.030), 0.010);          /* carpus */
     d = smin(d, sd_roundbox(p, v3(0.002, -0.318, 0.005), v3(0.0135, 0.043, 0.039), 0.011), 0.015); /* palm */
     /* thenar and hypothenar eminences on the palm's face */
     d = smin(d, sd_ellipsoid(p, v3(0.012, -0.305, 0.028), v3(0.008, 0.022, 0.012)), 0.006);
