@@ -3,7 +3,8 @@
 # 1000 N/m, Kpe 200 N/m, B 120 N s/m, AnimatLab's stimulus-tension sigmoid: centre -40 mV,
 # steepness 150 /V) with each curve's amplitude, upper output and clamp scaled to the
 # muscle's maximum isometric force instead of AnimatLab's 1000 N (the forces of
-# scenes/elbow_hill.yaml: arm26, MyoArm, Holzbaur). Elbow damping 0.5 N m s/rad, the value of
+# scenes/elbow_hill.yaml before its strength fit, issue 13 item 6: arm26, MyoArm, Holzbaur;
+# kept here, this scene's behaviour is tuned to them). Elbow damping 0.5 N m s/rad, the value of
 # MyoSuite's MyoElbow model (MyoHub/myo_sim, elbow/assets/myoelbow_2dof6muscles_body.xml,
 # r_elbow_flex damping="0.5"): without it the forearm rings (about 1.1 Hz, still 0.6 deg peak to peak
 # 2-5 s into the impulse, about the held angle), because only the muscles carrying tension damp it. Pronation is
@@ -27,7 +28,7 @@
 # not restore; the weight's moment only falls on either side of horizontal. Any push upwards
 # then carried the forearm on to a second equilibrium at 101.2 deg, where the curve's
 # quadratic fall finally balances. The brachialis' rest length here is therefore its
-# optimal length, optimal fibre length + tendon slack length of its Hill fit in
+# optimal length, optimal fibre length + tendon slack length of an earlier Hill fit in
 # scenes/elbow_hill.yaml (0.0858 + 0.0496 = 0.1354 m; pennation 0): at 90 deg its path is
 # 0.1196 m, 1.6 cm short of it, on the ascending limb, and shortening loses force (about
 # -2.1 N m/rad; l_width stays 0.3 x rest length = 4.06 cm). The other muscles keep the rest length of the 90 deg pose, the paper's zero

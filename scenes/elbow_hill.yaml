@@ -1,28 +1,45 @@
 # The elbow model with physiological Hill-type muscles (law hill-flv: Thelen 2003, as
 # OpenSim's Thelen2003Muscle) instead of the paper's weak linear-Hill fit; same bodies,
-# joints, paths and neurons (excitation = neuron voltage mapped linearly from -100 mV
+# joints and neurons (paths refitted below; excitation = neuron voltage mapped linearly from -100 mV
 # (rest, 0) to -40 mV (1): 27 nA gives 0.45).
 #
-# Maximum isometric forces and optimal fibre lengths (shared/reference/elbow-muscles.csv):
-#   biceps_radius  arm26 BIClong     624.3 N  0.1157 m
-#   biceps_ulna    arm26 BICshort    435.6 N  0.1321 m
-#   brachialis     arm26 BRA         987.3 N  0.0858 m
-#   triceps        arm26 TRIlong+lat+med 2047.1 N, TRIlat's 0.1138 m and 9 deg pennation
-#   anconeus       MyoArm ANC        262.9 N  0.0259 m
-#   brachioradialis MyoArm BRD       272.5 N  0.1020 m
-#   supinator      MyoArm SUP        339.1 N  (0.0363 m shortened to 0.030 m: longer than our path)
-#   pronator_teres DAS4 PT (Holzbaur) 557.2 N 0.0492 m, 10 deg
-#   pronator_quadratus DAS4 PQ (Holzbaur) 284.7 N 0.0282 m, 10 deg
-# Tendon slack lengths are refitted, not copied: our paths start on the humerus (no
-# scapula) and are shorter than OpenSim's. Each is set so that the fibre (rigid tendon) is at
-# a chosen length where the muscle is longest over the elbow's range (flexion 0-145 deg at
-# neutral, pronation -85..85 deg at 90 deg flexion): elbow flexors (both biceps, brachialis,
-# brachioradialis) 1.2 lopt at full extension, triceps and anconeus 1.1 lopt at full flexion,
-# supinator and pronators 1.0 lopt at their longest:
-#   l_ts = L_path,max - sqrt((lambda lopt)^2 - (lopt sin(pennation))^2)
-# (issue 13: the relaxed arm then hangs at 11 deg under gravity, and the relaxed (1 %
-# activation) and passive elbow moments stay below 1 N m; the earlier fit, optimal length at
-# 90 deg, held the relaxed arm at 68 deg). tests/test_physio_arm.c checks these numbers.
+# Maximum isometric forces, optimal fibre lengths and pennation of the elbow muscles (both
+# biceps, brachialis, brachioradialis, triceps, anconeus): MoBL-ARMS (Saul et al. 2015, Comput
+# Methods Biomech Biomed Engin 18:1445; the successor of Holzbaur, Murray & Delp 2005), as its
+# OpenSim file gives them (aikkala/O2MConverter@2de87a03dda6410f0c9af8e49d2f51279fe4dfc9:
+# models/opensim/MoBL_ARMS_OpenSim_tutorial_33/ModelFiles/MoBL_ARMS_model_for_opensim.osim):
+#   biceps_radius   BIClong   624.3 -> 525.1 N   0.1157 m
+#   biceps_ulna     BICshort  435.56 -> 316.8 N  0.1321 m
+#   brachialis      BRA       987.26 -> 1177.37 N  0.0858 m
+#   triceps         TRIlong 771.8 + TRIlat 717.5 + TRImed 717.5 = 2206.8 N (was arm26's 2047.12),
+#                   TRIlat's and TRImed's 0.1138 m and 9 deg (unchanged)
+#   anconeus        ANC       262.9 -> 283.2 N,  0.0259 -> 0.027 m
+#   brachioradialis BRD       272.5 -> 276.0 N,  0.1020 -> 0.1726 m
+# (before: OpenSim arm26 for biceps, brachialis and triceps, MyoSuite's MyoArm for anconeus and
+# brachioradialis; one source now, the only one read here with all of them). Unchanged:
+#   supinator       MyoArm SUP 339.1 N (0.0363 m shortened to 0.030 m: longer than our path)
+#   pronator_teres  557.2 N 0.0492 m 10 deg, pronator_quadratus 284.7 N 0.0282 m 10 deg: MoBL's
+#                   (and DAS4's) values already
+# Tendon slack lengths are refitted, not copied: our paths start on the humerus (no scapula)
+# and are shorter than OpenSim's.
+# * The six elbow muscles: FITTED to the maximum isometric flexion and extension moments of Amis
+#   et al. as reproduced in Holzbaur et al. 2005 Fig. 5A (tests/data/published/
+#   holzbaur2005_fig5a_max_isometric_moments.csv; Buchanan et al.'s curve in the same file is held
+#   out) by tests/tools/fit_strength.py: least squares of the relative error, pulled into the
+#   25 % band, with the relaxed arm hanging near full extension, passive and relaxed moments below
+#   0.9 N m from 30 to 120 deg, and every fibre between 0.40 lopt (where MoBL-ARMS' own active
+#   force-length curve reaches zero) and 1.63 lopt (arm26's longest) over the range. The fitted
+#   operating ranges (fibre / lopt, rigid tendon, flexion 0-145 deg at neutral and pronation
+#   -85..85 deg at 90 deg): biceps_radius 0.39-1.18, biceps_ulna 0.39-1.11, brachialis 0.39-1.06,
+#   brachioradialis 0.39-1.16 (each longest at full extension), triceps 0.66-1.11, anconeus
+#   0.45-1.30 (longest at full flexion). Against Amis 15 of 19 points agree within 25 %
+#   (tests/test_published_arm.c lists the rest with their reasons).
+# * Supinator and pronators: the earlier rule, 1.0 lopt where the muscle is longest over that
+#   range (tests/tools/tendon_slack_lengths.py):
+#   l_ts = L_path,max - sqrt((lopt)^2 - (lopt sin(pennation))^2)
+# The relaxed arm hangs at 0.7 deg under gravity, and the relaxed (1 % activation) and passive
+# elbow moments stay below 1 N m from 30 to 120 deg (issue 13; the earlier fit, optimal length at
+# 90 deg held the relaxed arm at 68 deg). tests/test_physio_arm.c checks these numbers.
 include: elbow.yaml
 model:
   muscle_defaults:
@@ -44,7 +61,7 @@ model:
     # Old -> new values and what each was fitted to are in the comments (reference frame, m).
     biceps_radius:
       law: hill-flv
-      hill_flv: {max_isometric_force: 624.3, optimal_fiber_length: 0.1157, tendon_slack_length: 0.2159, pennation_deg: 0}
+      hill_flv: {max_isometric_force: 525.1, optimal_fiber_length: 0.1157, tendon_slack_length: 0.2177, pennation_deg: 0}
       path:
         - {body: humerus, point: [0.013, 0.300, 0.012]}
         # via [0.017, 0.115, 0.006] -> [0.035, 0.090, 0.006]: the belly over the brachialis,
@@ -61,7 +78,7 @@ model:
            after_point: 1, side: 1}
     biceps_ulna:
       law: hill-flv
-      hill_flv: {max_isometric_force: 435.56, optimal_fiber_length: 0.1321, tendon_slack_length: 0.1811, pennation_deg: 0}
+      hill_flv: {max_isometric_force: 316.8, optimal_fiber_length: 0.1321, tendon_slack_length: 0.1930, pennation_deg: 0}
       path:
         - {body: humerus, point: [0.012, 0.290, -0.012]}
         # via x 0.018 -> 0.015 (Pigeon BB)
@@ -73,7 +90,7 @@ model:
         - {body: humerus, center: [0.0, 0.0, 0.0], axis: [0, 0, 1], radius: 0.015, after_point: 1, side: -1}
     brachialis:
       law: hill-flv
-      hill_flv: {max_isometric_force: 987.26, optimal_fiber_length: 0.0858, tendon_slack_length: 0.0126, pennation_deg: 0}
+      hill_flv: {max_isometric_force: 1177.37, optimal_fiber_length: 0.0858, tendon_slack_length: 0.0245, pennation_deg: 0}
       path:
         # origin [0.006, 0.117, 0.005] -> [0.002, 0.082, 0.005]: 3.5 cm distal on the anterior
         # distal humerus (its origin is the distal half); fitted to Pigeon's BS (RMS 0.08 cm)
@@ -85,7 +102,7 @@ model:
         - {body: humerus, center: [0.0, 0.004, 0.0], axis: [0, 0, 1], radius: 0.008, after_point: 0, side: -1}
     triceps:
       law: hill-flv
-      hill_flv: {max_isometric_force: 2047.12, optimal_fiber_length: 0.1138, tendon_slack_length: 0.0862, pennation_deg: 9.0}
+      hill_flv: {max_isometric_force: 2206.8, optimal_fiber_length: 0.1138, tendon_slack_length: 0.0849, pennation_deg: 9.0}
       path:
         - {body: humerus, point: [-0.012, 0.164, 0.012]}
         - {body: humerus, point: [-0.030, 0.064, 0.000]}
@@ -100,17 +117,30 @@ model:
            after_point: 2, side: 1}
     anconeus:
       law: hill-flv
-      hill_flv: {max_isometric_force: 262.9, optimal_fiber_length: 0.0259, tendon_slack_length: 0.0351, pennation_deg: 0}
+      hill_flv: {max_isometric_force: 283.2, optimal_fiber_length: 0.027, tendon_slack_length: 0.0302, pennation_deg: 0}
       path:
-        - {body: humerus, point: [-0.008, 0.003, 0.017]}
-        # insertion [-0.016, -0.030, 0] -> [-0.014, -0.034, 0]: 4 mm distal (Pigeon AN)
-        - {body: ulna, point: [-0.014, -0.034, 0.000]}
+        # origin x -0.008 -> -0.006 (2 mm onto the lateral epicondyle's back) and insertion
+        # [-0.016, -0.030, 0] -> [-0.018, -0.034, 0] (4 mm distal on the olecranon's lateral
+        # face): Pigeon's AN at every test angle at least 0.05 cm inside the band (RMS 0.06 cm;
+        # the RMS-best path, 0.05 cm, left full extension outside: 0.76 against 0.53 cm)
+        - {body: humerus, point: [-0.006, 0.003, 0.017]}
+        - {body: ulna, point: [-0.018, -0.034, 0.000]}
       wrap:
-        # radius 6 -> 10 mm, centre x -0.003 -> 0.002 (over the capitulum's back): the arm rises
-        # with flexion to Pigeon's 1.05 cm at 135 deg (was 0.57); fitted RMS 0.05 cm
-        - {body: humerus, center: [0.002, 0.0, 0.0], axis: [0, 0, 1], radius: 0.010, after_point: 0, side: 1}
-    # brachioradialis: elbow.yaml's path kept. The fit to Pigeon's BR (origin y 0.075 -> 0.080,
-    # radial via x 0.012 -> 0.024, a 15 mm humeral wrap: RMS 0.20 cm, 1.47 cm at extension) needs
-    # 13 cm of excursion over 0-145 deg, more than this muscle's fibre (lopt 0.102 m, at 1.2 lopt at
-    # extension) can shorten: at 135 deg it fell below the minimum fibre length. Not applied.
-    brachioradialis: {law: hill-flv, hill_flv: {max_isometric_force: 272.5, optimal_fiber_length: 0.1020, tendon_slack_length: 0.1866, pennation_deg: 0}}
+        # radius 6 -> 9 mm, centre [-0.003, -0.0015, 0] -> [0.002, -0.002, 0] (over the
+        # capitulum's back): the arm rises with flexion to Pigeon's 1.05 cm at 135 deg (was 0.57)
+        - {body: humerus, center: [0.002, -0.002, 0.0], axis: [0, 0, 1], radius: 0.009, after_point: 0, side: 1}
+    # brachioradialis: refitted with MoBL-ARMS' optimal fibre length 0.1726 m (MyoArm's 0.102 m
+    # could not shorten over the fitted path's 13 cm of excursion): origin [-0.002, 0.075, 0.022]
+    # -> [-0.003, 0.080, 0.022] (5 mm up the lateral supracondylar ridge), radial via x 0.012 ->
+    # 0.025 (the belly in front of the radius), a new 15 mm anterior humeral wrap as the biceps':
+    # Pigeon's BR within the band at every test angle, 1.47 cm at full extension (was 0.89),
+    # RMS 0.20 cm (tests/tools/fit_moment_arms.py; Murray's model curve, held out, agrees too)
+    brachioradialis:
+      law: hill-flv
+      hill_flv: {max_isometric_force: 276.0, optimal_fiber_length: 0.1726, tendon_slack_length: 0.1176, pennation_deg: 0}
+      path:
+        - {body: humerus, point: [-0.003, 0.080, 0.022]}
+        - {body: radius, point: [0.025, -0.120, 0.030]}
+        - {body: radius, point: [0.004, -0.232, 0.030]}
+      wrap:
+        - {body: humerus, center: [0.0, 0.0, 0.0], axis: [0, 0, 1], radius: 0.015, after_point: 0, side: -1}

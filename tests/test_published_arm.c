@@ -21,7 +21,8 @@
  *    locked at neutral, no gravity; each muscle's tendon as the scene sets it, rigid) within
  *    25 % of the measured curves of Amis et al. and of Buchanan et al. as reproduced in Holzbaur,
  *    Murray & Delp 2005 (Ann Biomed Eng 33:829, Fig. 5A; shoulder, forearm and wrist neutral), at
- *    each published angle.
+ *    each published angle. The elbow muscles' tendon slack lengths are fitted to Amis' points
+ *    (tests/tools/fit_strength.py); Buchanan's are held out: compared, never fitted.
  *
  * As tests/test_paper.c: a comparison point not in `expected_deviations` must agree; one in it
  * must deviate (its reason says why). The test fails both when an agreeing point starts to
@@ -51,36 +52,27 @@ typedef struct {
 } ExpectedDeviation;
 
 static const ExpectedDeviation expected_deviations[] = {
-    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996, Murray 1995 held out) */
-    {"moment_arm", "anconeus", 0,
-     "0.76 cm against Pigeon's (Amis') 0.53 cm at full extension: the fit (RMS 0.05 cm) traded it for 15-135 deg"},
-    {"moment_arm", "brachioradialis", 0,
-     "0.89 cm at full extension against 1.41-1.95 cm: elbow.yaml's path kept (the fitted path needs more "
-     "excursion than the 0.102 m fibre has, scenes/elbow_hill.yaml)"},
-    /* maximum isometric moments [N m] */
-    {"max_Buchanan", "flexion", 30, "53 N m against 42 (limit 52.5): the refitted biceps arms rise faster from extension"},
-    {"max_Buchanan", "flexion", 40,
-     "ours peaks at 91 N m near 80 deg, Buchanan's rises slowly to 79 N m at 100 deg"},
-    {"max_Buchanan", "flexion", 50, "ours 74 N m: its mid-range peak comes early (Buchanan 55)"},
-    {"max_Buchanan", "flexion", 70, "ours 89 N m against 68: the mid-range peak"},
-    {"max_Buchanan", "flexion", 80, "ours 91 N m against 72: the mid-range peak"},
+    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996, Murray 1995 held out):
+     * none */
+    /* maximum isometric moments [N m]: Amis is the set the tendon slack lengths were fitted to
+     * (tests/tools/fit_strength.py), Buchanan is held out */
     {"max_Amis", "flexion", 0,
-     "26 N m against 52: the flexors' fibres are long at full extension (1.2 lopt, on the falling limb of fL)"},
-    {"max_Amis", "flexion", 12, "33 N m against 58: the flexors' fibres still long near extension"},
-    {"max_Amis", "flexion", 79,
-     "Amis' curve peaks at 60 deg and falls; ours peaks at 80 deg (91 N m against 72)"},
-    {"max_Amis", "flexion", 90, "89 N m against 69: ours peaks later than Amis'"},
-    {"max_Amis", "flexion", 100, "83 N m against 64: ours peaks later than Amis'"},
-    {"max_Amis", "flexion", 145, "26 N m against 35 at the flexion stop (ours falls from 49 N m at 129 deg)"},
-    {"max_Buchanan", "extension", 20,
-     "ours is nearly flat (35-45 N m from 0 to 145 deg), Buchanan's rises from 20 N m"},
-    {"max_Buchanan", "extension", 30, "45 N m against 23: ours nearly flat"},
-    {"max_Buchanan", "extension", 40, "45 N m against 30: ours nearly flat"},
+     "27 N m against 52 (limit 39): every flexor at the peak of its force-length curve would give 27.6 N m "
+     "on these moment arms and MoBL-ARMS forces"},
+    {"max_Amis", "flexion", 12, "32 N m against 58 (limit 43.5): at most 32.7 N m with every flexor at fL = 1"},
+    {"max_Amis", "flexion", 30,
+     "50.9 N m against 68 (limit 51.0): the fit cannot lift 30 deg without pushing 100 deg above and 145 deg "
+     "below their limits"},
     {"max_Amis", "extension", 90,
-     "35 N m against 52: the triceps' arm is Pigeon's 1.7-1.9 cm at 90-110 deg, Murray's model 2.3 cm"},
-    {"max_Amis", "extension", 100, "36 N m against 50: the triceps' arm 1.7 cm"},
-    {"max_Buchanan", "extension", 100, "36 N m against 51: the triceps' arm 1.7 cm"},
-    {"max_Buchanan", "extension", 110, "36 N m against 50: the triceps' arm 1.7 cm"},
+     "39.0 N m against 52 (limit 39.0): MoBL-ARMS' 2207 N triceps on Pigeon's 1.70 cm arm gives at most "
+     "37 N m, the anconeus 2.8"},
+    {"max_Buchanan", "flexion", 40, "62 N m against 45: ours rises faster from extension (Amis' curve does too)"},
+    {"max_Buchanan", "flexion", 50, "71 N m against 55: as at 40 deg"},
+    {"max_Buchanan", "extension", 20,
+     "48 N m against 20: Buchanan's extension rises from 20 N m near extension where Amis' is 39"},
+    {"max_Buchanan", "extension", 30, "50 N m against 23: as at 20 deg"},
+    {"max_Buchanan", "extension", 40, "50 N m against 30: as at 20 deg"},
+    {"max_Buchanan", "extension", 50, "49 N m against 36: as at 20 deg"},
     /* passive */
     {"passive", "stiffness_at_73", 73,
      "the only passive elasticity is the muscles' fibres, none beyond optimal length from 63 to 109 deg: no "
