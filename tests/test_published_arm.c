@@ -75,7 +75,7 @@ static const ExpectedDeviation expected_deviations[] = {
     {"max_Buchanan", "extension", 50, "49 N m against 36: as at 20 deg"},
     /* passive */
     {"passive", "stiffness_at_73", 73,
-     "the only passive elasticity is the muscles' fibres, none beyond optimal length from 63 to 109 deg: no "
+     "the only passive elasticity is the muscles' fibres, none beyond optimal length from 53 to 102 deg: no "
      "ligament, capsule or skin stiffness"},
 };
 #define NEXPECTED (int)(sizeof expected_deviations / sizeof expected_deviations[0])
