@@ -23,6 +23,8 @@
  *    Murray & Delp 2005 (Ann Biomed Eng 33:829, Fig. 5A; shoulder, forearm and wrist neutral), at
  *    each published angle. The elbow muscles' tendon slack lengths are fitted to Amis' points
  *    (tests/tools/fit_strength.py); Buchanan's are held out: compared, never fitted.
+ * 4. The elbow muscles' maximum isometric forces, optimal fibre lengths and pennation are
+ *    MoBL-ARMS' (Saul et al. 2015; tests/data/published/mobl_arms_elbow_muscles.csv).
  *
  * As tests/test_paper.c: a comparison point not in `expected_deviations` must agree; one in it
  * must deviate (its reason says why). The test fails both when an agreeing point starts to
@@ -460,10 +462,77 @@ static int test_max_isometric_vs_holzbaur_fig5a(void) {
     return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * 4. the muscles' parameters are the cited model's (tests/data/published/mobl_arms_elbow_muscles.csv)
+ * ------------------------------------------------------------------------------------------- */
+
+/* MoBL-ARMS rows: muscle, F0 [N], lopt [m], lts [m], pennation [deg], scene muscle ("" none) */
+typedef struct {
+    char muscle[12], ours[24];
+    double f0, lopt, pen_deg;
+} MoblRow;
+typedef struct {
+    MoblRow r[16];
+    int n;
+} Mobl;
+
+static int mobl_row(char **col, int ncol, void *ctx) {
+    Mobl *t = ctx;
+    double lts;
+    if (ncol != 6 || t->n >= 16) return 1;
+    MoblRow *r = &t->r[t->n++];
+    snprintf(r->muscle, sizeof r->muscle, "%s", col[0]);
+    snprintf(r->ours, sizeof r->ours, "%s", col[5]);
+    return number(col[1], &r->f0) || number(col[2], &r->lopt) || number(col[3], &lts) || number(col[4], &r->pen_deg);
+}
+
+/* Every scene muscle a MoBL-ARMS row names has that row's maximum isometric force (the sum of
+ * the rows naming it: the triceps' three heads), optimal fibre length and pennation (the
+ * triceps: TRIlat's, equal to TRImed's). Tendon slack lengths are refitted (the scene's
+ * comment), so not compared. The supinator keeps MyoArm's values (its row names no muscle). */
+static int test_muscle_parameters_are_mobl_arms(void) {
+    static Mobl t;
+    t.n = 0;
+    ENSURE(read_csv("mobl_arms_elbow_muscles.csv", mobl_row, &t) == 11);
+    const char *sets[] = {"experiment.duration=1"};
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/elbow_hill.yaml", sets, 1, m, &err) == 0);
+    int compared = 0;
+    for (int i = 0; i < m->nmuscles; i++) {
+        const HillFlvParams *p = &m->muscles[i].hill_flv;
+        double f0 = 0.0, lopt = NAN, pen = NAN;
+        int rows = 0;
+        for (int k = 0; k < t.n; k++)
+            if (!strcmp(t.r[k].ours, m->muscles[i].name)) {
+                f0 += t.r[k].f0, rows++;
+                if (rows == 1 || !strcmp(t.r[k].muscle, "TRIlat")) lopt = t.r[k].lopt, pen = t.r[k].pen_deg;
+            }
+        if (!rows) {
+            printf("  %-18s no MoBL-ARMS row (F0 %.1f N, lopt %.4f m)\n", m->muscles[i].name, p->max_isometric_force,
+                   p->optimal_fiber_length);
+            continue;
+        }
+        printf("  %-18s F0 %8.2f N (MoBL-ARMS %8.2f)  lopt %.4f m (%.4f)  pennation %4.1f deg (%4.1f)\n",
+               m->muscles[i].name, p->max_isometric_force, f0, p->optimal_fiber_length, lopt,
+               p->pennation_angle * 180.0 / 3.14159265358979323846, pen);
+        ENSURE_NEAR(p->max_isometric_force, f0, 1e-9);
+        ENSURE_NEAR(p->optimal_fiber_length, lopt, 1e-12);
+        ENSURE_NEAR(p->pennation_angle, DEG2RAD_(pen), 1e-12);
+        compared++;
+    }
+    ENSURE(compared == 8);
+    model_free(m);
+    free(m);
+    return 0;
+}
+
 static int test_cleanup(void) {
     model_free(&g_model);
     return 0;
 }
 
 TEST_MAIN(test_moment_arms_vs_published, test_passive_moment_vs_wiegner, test_max_isometric_vs_holzbaur_fig5a,
+          test_muscle_parameters_are_mobl_arms,
           test_cleanup)

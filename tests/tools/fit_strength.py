@@ -12,7 +12,7 @@ What is fixed (not fitted):
     2015, Comput Methods Biomech Biomed Engin 18:1445, the successor of Holzbaur et al. 2005), as
     its OpenSim file gives them: aikkala/O2MConverter@2de87a03dda6410f0c9af8e49d2f51279fe4dfc9:
     models/opensim/MoBL_ARMS_OpenSim_tutorial_33/ModelFiles/MoBL_ARMS_model_for_opensim.osim
-    (see MOBL below; the triceps is the sum of its three heads);
+    (tests/data/published/mobl_arms_elbow_muscles.csv; the triceps is the sum of its three heads);
   * the supinator and both pronators keep the scene's values (no flexion moment arm to speak of).
 
 What is fitted: one number per muscle, its normalised fibre length (rigid tendon) at a reference
@@ -43,7 +43,10 @@ Path lengths come from the binary (`elbowsim lengths`, every 0.5 deg; moment arm
 central differences). Run from the source directory with Debian's python3 (numpy, scipy):
     tests/tools/fit_strength.py [build/elbowsim]
 It prints the fitted slack lengths (to paste into scenes/elbow_hill.yaml) and the predicted
-tables; tests/test_physio_arm.c and tests/test_published_arm.c then measure the real ones.
+tables; tests/test_physio_arm.c and tests/test_published_arm.c then measure the real ones. The
+prediction is within about 0.06 N m of the simulation (finite-difference moment arms): for the
+scene's values it puts Amis' extension at 90 deg at 39.04 N m, just inside the 25 % band, where
+the simulation gives 38.98 N m, just outside (tests/test_published_arm.c lists it).
 """
 import csv
 import io
@@ -59,15 +62,24 @@ SCENE = "scenes/elbow_hill.yaml"
 DATA = "tests/data/published/holzbaur2005_fig5a_max_isometric_moments.csv"
 STEP = 0.5  # deg
 
-# MoBL-ARMS (file above): F0 [N], lopt [m], pennation [deg]
-MOBL = {
-    "biceps_radius": (525.1, 0.1157, 0.0),     # BIClong
-    "biceps_ulna": (316.8, 0.1321, 0.0),       # BICshort
-    "brachialis": (1177.37, 0.0858, 0.0),      # BRA
-    "brachioradialis": (276.0, 0.1726, 0.0),   # BRD
-    "triceps": (2206.8, 0.1138, 9.0),          # TRIlong 771.8 + TRIlat 717.5 + TRImed 717.5; TRIlat/med's lopt and pennation
-    "anconeus": (283.2, 0.027, 0.0),           # ANC
-}
+MOBL_CSV = "tests/data/published/mobl_arms_elbow_muscles.csv"
+FIT = ["biceps_radius", "biceps_ulna", "brachialis", "brachioradialis", "triceps", "anconeus"]
+SHAPE = {"triceps": "TRIlat"}  # the lumped triceps: TRIlat's (= TRImed's) lopt and pennation
+
+
+def mobl():
+    """MoBL-ARMS' F0 [N], lopt [m], pennation [deg] per fitted scene muscle (MOBL_CSV): the forces of
+    the rows naming it summed (the triceps' three heads), lopt and pennation of its SHAPE row"""
+    rows = [r for r in csv.DictReader(l for l in open(MOBL_CSV) if not l.startswith("#")) if r["elbowsim"] in FIT]
+    out = {}
+    for m in FIT:
+        mine = [r for r in rows if r["elbowsim"] == m]
+        shape = next(r for r in mine if r["muscle"] == SHAPE.get(m, r["muscle"]))
+        out[m] = (sum(float(r["max_isometric_force_N"]) for r in mine), float(shape["optimal_fiber_length_m"]),
+                  float(shape["pennation_deg"]))
+    return out
+
+
 # kept as scenes/elbow_hill.yaml has them: F0, lopt, pennation, tendon slack length
 FIXED = {
     "supinator": (339.1, 0.030, 0.0, 0.0160),
@@ -76,7 +88,6 @@ FIXED = {
 }
 REF = {"biceps_radius": 0.0, "biceps_ulna": 0.0, "brachialis": 0.0, "brachioradialis": 0.0,
        "triceps": 145.0, "anconeus": 145.0}
-FIT = list(MOBL)
 FOREARM_WEIGHT_MOMENT = 1.6725 * 9.81 * 0.178  # N m at 90 deg
 LMIN, LMAX = 0.40, 1.63
 BAND, PULL = 0.25, 0.24
@@ -116,7 +127,7 @@ class Arm:
         self.L = lengths(f"flexion=0:145:{STEP},pronation=0")
         self.Lpro = lengths("flexion=90,pronation=-85:85:1")
         self.r = {m: -np.gradient(self.L[m], math.radians(STEP), edge_order=2) for m in self.L}
-        self.par = {m: (f0, lo, pen) for m, (f0, lo, pen) in MOBL.items()}
+        self.par = mobl()
         self.par.update({m: v[:3] for m, v in FIXED.items()})
         self.data = published()
 
