@@ -13,7 +13,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 sys.path.insert(0, os.path.join(ROOT, "examples", "python"))
 
 # the numbers python/README_SECTION.md (the README's "## Python") states
-README_WORST_DEVIATION_DEG = 0.73
+README_WORST_DEVIATION_DEG = 0.55
 README_SETTLING_TIME_S = 0.0
 
 
