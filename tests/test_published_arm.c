@@ -21,7 +21,10 @@
  *    locked at neutral, no gravity; each muscle's tendon as the scene sets it, rigid) within
  *    25 % of the measured curves of Amis et al. and of Buchanan et al. as reproduced in Holzbaur,
  *    Murray & Delp 2005 (Ann Biomed Eng 33:829, Fig. 5A; shoulder, forearm and wrist neutral), at
- *    each published angle.
+ *    each published angle. The elbow muscles' tendon slack lengths are fitted to Amis' points
+ *    (tests/tools/fit_strength.py); Buchanan's are held out: compared, never fitted.
+ * 4. The elbow muscles' maximum isometric forces, optimal fibre lengths and pennation are
+ *    MoBL-ARMS' (Saul et al. 2015; tests/data/published/mobl_arms_elbow_muscles.csv).
  *
  * As tests/test_paper.c: a comparison point not in `expected_deviations` must agree; one in it
  * must deviate (its reason says why). The test fails both when an agreeing point starts to
@@ -51,39 +54,30 @@ typedef struct {
 } ExpectedDeviation;
 
 static const ExpectedDeviation expected_deviations[] = {
-    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996, Murray 1995 held out) */
-    {"moment_arm", "anconeus", 0,
-     "0.76 cm against Pigeon's (Amis') 0.53 cm at full extension: the fit (RMS 0.05 cm) traded it for 15-135 deg"},
-    {"moment_arm", "brachioradialis", 0,
-     "0.89 cm at full extension against 1.41-1.95 cm: elbow.yaml's path kept (the fitted path needs more "
-     "excursion than the 0.102 m fibre has, scenes/elbow_hill.yaml)"},
-    /* maximum isometric moments [N m] */
-    {"max_Buchanan", "flexion", 30, "53 N m against 42 (limit 52.5): the refitted biceps arms rise faster from extension"},
-    {"max_Buchanan", "flexion", 40,
-     "ours peaks at 91 N m near 80 deg, Buchanan's rises slowly to 79 N m at 100 deg"},
-    {"max_Buchanan", "flexion", 50, "ours 74 N m: its mid-range peak comes early (Buchanan 55)"},
-    {"max_Buchanan", "flexion", 70, "ours 89 N m against 68: the mid-range peak"},
-    {"max_Buchanan", "flexion", 80, "ours 91 N m against 72: the mid-range peak"},
+    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996, Murray 1995 held out):
+     * none */
+    /* maximum isometric moments [N m]: Amis is the set the tendon slack lengths were fitted to
+     * (tests/tools/fit_strength.py), Buchanan is held out */
     {"max_Amis", "flexion", 0,
-     "26 N m against 52: the flexors' fibres are long at full extension (1.2 lopt, on the falling limb of fL)"},
-    {"max_Amis", "flexion", 12, "33 N m against 58: the flexors' fibres still long near extension"},
-    {"max_Amis", "flexion", 79,
-     "Amis' curve peaks at 60 deg and falls; ours peaks at 80 deg (91 N m against 72)"},
-    {"max_Amis", "flexion", 90, "89 N m against 69: ours peaks later than Amis'"},
-    {"max_Amis", "flexion", 100, "83 N m against 64: ours peaks later than Amis'"},
-    {"max_Amis", "flexion", 145, "26 N m against 35 at the flexion stop (ours falls from 49 N m at 129 deg)"},
-    {"max_Buchanan", "extension", 20,
-     "ours is nearly flat (35-45 N m from 0 to 145 deg), Buchanan's rises from 20 N m"},
-    {"max_Buchanan", "extension", 30, "45 N m against 23: ours nearly flat"},
-    {"max_Buchanan", "extension", 40, "45 N m against 30: ours nearly flat"},
+     "27 N m against 52 (limit 39): every flexor at the peak of its force-length curve would give 27.6 N m "
+     "on these moment arms and MoBL-ARMS forces"},
+    {"max_Amis", "flexion", 12, "32 N m against 58 (limit 43.5): at most 32.7 N m with every flexor at fL = 1"},
+    {"max_Amis", "flexion", 30,
+     "50.9 N m against 68 (limit 51.0): the fit cannot lift 30 deg without pushing 100 deg above and 145 deg "
+     "below their limits"},
     {"max_Amis", "extension", 90,
-     "35 N m against 52: the triceps' arm is Pigeon's 1.7-1.9 cm at 90-110 deg, Murray's model 2.3 cm"},
-    {"max_Amis", "extension", 100, "36 N m against 50: the triceps' arm 1.7 cm"},
-    {"max_Buchanan", "extension", 100, "36 N m against 51: the triceps' arm 1.7 cm"},
-    {"max_Buchanan", "extension", 110, "36 N m against 50: the triceps' arm 1.7 cm"},
+     "39.0 N m against 52 (limit 39.0): MoBL-ARMS' 2207 N triceps on Pigeon's 1.70 cm arm gives at most "
+     "37 N m, the anconeus 2.8"},
+    {"max_Buchanan", "flexion", 40, "62 N m against 45: ours rises faster from extension (Amis' curve does too)"},
+    {"max_Buchanan", "flexion", 50, "71 N m against 55: as at 40 deg"},
+    {"max_Buchanan", "extension", 20,
+     "48 N m against 20: Buchanan's extension rises from 20 N m near extension where Amis' is 39"},
+    {"max_Buchanan", "extension", 30, "50 N m against 23: as at 20 deg"},
+    {"max_Buchanan", "extension", 40, "50 N m against 30: as at 20 deg"},
+    {"max_Buchanan", "extension", 50, "49 N m against 36: as at 20 deg"},
     /* passive */
     {"passive", "stiffness_at_73", 73,
-     "the only passive elasticity is the muscles' fibres, none beyond optimal length from 63 to 109 deg: no "
+     "the only passive elasticity is the muscles' fibres, none beyond optimal length from 53 to 102 deg: no "
      "ligament, capsule or skin stiffness"},
 };
 #define NEXPECTED (int)(sizeof expected_deviations / sizeof expected_deviations[0])
@@ -468,10 +462,77 @@ static int test_max_isometric_vs_holzbaur_fig5a(void) {
     return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * 4. the muscles' parameters are the cited model's (tests/data/published/mobl_arms_elbow_muscles.csv)
+ * ------------------------------------------------------------------------------------------- */
+
+/* MoBL-ARMS rows: muscle, F0 [N], lopt [m], lts [m], pennation [deg], scene muscle ("" none) */
+typedef struct {
+    char muscle[12], ours[24];
+    double f0, lopt, pen_deg;
+} MoblRow;
+typedef struct {
+    MoblRow r[16];
+    int n;
+} Mobl;
+
+static int mobl_row(char **col, int ncol, void *ctx) {
+    Mobl *t = ctx;
+    double lts;
+    if (ncol != 6 || t->n >= 16) return 1;
+    MoblRow *r = &t->r[t->n++];
+    snprintf(r->muscle, sizeof r->muscle, "%s", col[0]);
+    snprintf(r->ours, sizeof r->ours, "%s", col[5]);
+    return number(col[1], &r->f0) || number(col[2], &r->lopt) || number(col[3], &lts) || number(col[4], &r->pen_deg);
+}
+
+/* Every scene muscle a MoBL-ARMS row names has that row's maximum isometric force (the sum of
+ * the rows naming it: the triceps' three heads), optimal fibre length and pennation (the
+ * triceps: TRIlat's, equal to TRImed's). Tendon slack lengths are refitted (the scene's
+ * comment), so not compared. The supinator keeps MyoArm's values (its row names no muscle). */
+static int test_muscle_parameters_are_mobl_arms(void) {
+    static Mobl t;
+    t.n = 0;
+    ENSURE(read_csv("mobl_arms_elbow_muscles.csv", mobl_row, &t) == 11);
+    const char *sets[] = {"experiment.duration=1"};
+    ElbowModel *m = calloc(1, sizeof *m);
+    ENSURE(m);
+    ElbowError err = {0, ""};
+    ENSURE(run_load_model("scenes/elbow_hill.yaml", sets, 1, m, &err) == 0);
+    int compared = 0;
+    for (int i = 0; i < m->nmuscles; i++) {
+        const HillFlvParams *p = &m->muscles[i].hill_flv;
+        double f0 = 0.0, lopt = NAN, pen = NAN;
+        int rows = 0;
+        for (int k = 0; k < t.n; k++)
+            if (!strcmp(t.r[k].ours, m->muscles[i].name)) {
+                f0 += t.r[k].f0, rows++;
+                if (rows == 1 || !strcmp(t.r[k].muscle, "TRIlat")) lopt = t.r[k].lopt, pen = t.r[k].pen_deg;
+            }
+        if (!rows) {
+            printf("  %-18s no MoBL-ARMS row (F0 %.1f N, lopt %.4f m)\n", m->muscles[i].name, p->max_isometric_force,
+                   p->optimal_fiber_length);
+            continue;
+        }
+        printf("  %-18s F0 %8.2f N (MoBL-ARMS %8.2f)  lopt %.4f m (%.4f)  pennation %4.1f deg (%4.1f)\n",
+               m->muscles[i].name, p->max_isometric_force, f0, p->optimal_fiber_length, lopt,
+               p->pennation_angle * 180.0 / 3.14159265358979323846, pen);
+        ENSURE_NEAR(p->max_isometric_force, f0, 1e-9);
+        ENSURE_NEAR(p->optimal_fiber_length, lopt, 1e-12);
+        ENSURE_NEAR(p->pennation_angle, DEG2RAD_(pen), 1e-12);
+        compared++;
+    }
+    ENSURE(compared == 8);
+    model_free(m);
+    free(m);
+    return 0;
+}
+
 static int test_cleanup(void) {
     model_free(&g_model);
     return 0;
 }
 
 TEST_MAIN(test_moment_arms_vs_published, test_passive_moment_vs_wiegner, test_max_isometric_vs_holzbaur_fig5a,
+          test_muscle_parameters_are_mobl_arms,
           test_cleanup)
