@@ -16,12 +16,30 @@ __extension__ typedef unsigned __int128 u128;
 #define Q_MAX 340
 #define NPOW (Q_MAX - Q_MIN + 1)
 
+/* fraction bits kept in the scaled values: X = v 10^q < 2^58, so X 2^F fits 128 bits */
+#define F 56
+
 /* 10^q ~= (pow_hi[i] * 2^64 + pow_lo[i]) * 2^pow_exp[i], i = q - Q_MIN, the 128-bit
  * significand normalised (top bit set) and rounded to nearest: relative error <= 2^-128 */
 static uint64_t pow_hi[NPOW], pow_lo[NPOW];
 static int pow_exp[NPOW];
 static pthread_once_t pow_once = PTHREAD_ONCE_INIT;
 static int pow_ready; /* set (release) once pow_once has run: the fast path skips the call */
+
+/* the same powers per biased binary exponent of a normal double (the fast path of
+ * decompose): for bexp, q = 16 - floor(e2 log10 2) and the 128-bit power P of pow_hi/pow_lo
+ * already shifted right by t - 64 (2..7 for every normal double), so that X 2^F = (4 m
+ * P') >> 64 needs no variable shift; P' = P >> (t - 64) is exact wherever P itself is (10^q
+ * for 0 <= q <= 51 has at least 7 trailing zero bits at 128 bits), and the few 2^-64 lost
+ * elsewhere are far below the shrink. general: 2 for bexp 0 and 0x7ff (subnormals, inf,
+ * NaN), 1 where a boundary of an even significand can be an exact decimal integer (e - 2 +
+ * q >= -1, see decompose_general): those take the general path */
+typedef struct {
+    uint64_t hi, lo; /* P' = hi 2^64 + lo: X 2^F = (4 m P') / 2^64 */
+    int32_t q;       /* X = v 10^q */
+    int32_t general; /* bit 1: always the general path; bit 0: when m is even */
+} ExpPower;
+static ExpPower exp_pow[2048];
 
 /* ---- big integers for the table (little-endian 32-bit words) ---- */
 #define BIG_WORDS 40 /* 1280 bits: 2^1200 and 10^340 (1130 bits) fit */
@@ -90,10 +108,20 @@ static void pow_table_init(void) {
         big_div10(&b);
         big_top128(&b, -n - Q_MIN, -1200);
     }
+    exp_pow[0].general = exp_pow[0x7ff].general = 2;
+    for (int bexp = 1; bexp < 0x7ff; bexp++) {
+        int e = bexp - 1075, e2 = bexp - 1023;
+        int q = 16 - ((e2 * 315653) >> 20); /* as decompose_general */
+        int i = q - Q_MIN;
+        int t = -(e - 2 + pow_exp[i]) - F; /* 66..71 */
+        u128 P = (((u128)pow_hi[i] << 64) | pow_lo[i]) >> (t - 64);
+        exp_pow[bexp].hi = (uint64_t)(P >> 64);
+        exp_pow[bexp].lo = (uint64_t)P;
+        exp_pow[bexp].q = q;
+        exp_pow[bexp].general = e - 2 + q >= -1;
+    }
 }
 
-/* fraction bits kept in the scaled values: X = v 10^q < 2^58, so X 2^F fits 128 bits */
-#define F 56
 
 /* (M * P) >> t as 128 bits, P = hi * 2^64 + lo, 0 <= t < 128, the result known to fit; the
  * bits below 2^64 of M * lo are dropped when t >= 64 (an error below 2^-56 of a unit of X) */
@@ -142,7 +170,8 @@ _Static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the digit writers mak
  * for y < 10^4, z / 10 as (z * 6554) >> 16 for z < 100 (tests/test_numfmt.c writes every
  * lane value; test_numfmt_scalar runs the same test on the other path, NUMFMT_SCALAR) */
 #if defined(__SSE2__) && !defined(NUMFMT_SCALAR)
-static inline u128 digits16(uint32_t hi, uint32_t lo) {
+typedef __m128i Digits; /* 16 ASCII digits, byte j = digit j */
+static inline Digits digits16(uint32_t hi, uint32_t lo) {
     __m128i x = _mm_set_epi64x((long long)lo, (long long)hi);
     __m128i q = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32((int)0xd1b71759)), 45);
     __m128i r = _mm_sub_epi32(x, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
@@ -152,10 +181,16 @@ static inline u128 digits16(uint32_t hi, uint32_t lo) {
     __m128i w = _mm_or_si128(t, _mm_slli_epi32(u, 16));       /* 16-bit lanes: digit pairs */
     __m128i tens = _mm_mulhi_epu16(w, _mm_set1_epi16(6554));
     __m128i ones = _mm_sub_epi16(w, _mm_mullo_epi16(tens, _mm_set1_epi16(10)));
-    __m128i d = _mm_add_epi8(_mm_or_si128(tens, _mm_slli_epi16(ones, 8)), _mm_set1_epi8('0'));
-    u128 out;
-    memcpy(&out, &d, sizeof out);
-    return out;
+    return _mm_add_epi8(_mm_or_si128(tens, _mm_slli_epi16(ones, 8)), _mm_set1_epi8('0'));
+}
+static inline void store16(char *d, Digits x) { _mm_storeu_si128((__m128i *)(void *)d, x); }
+/* x's bytes from byte s on (0 <= s < 16), zeros after: the 64-bit lanes shifted by counts in
+ * registers (a count of 64 or more gives zero, as does a negative one, read as unsigned) */
+static inline Digits digits_from(Digits x, int s) {
+    __m128i high = _mm_unpackhi_epi64(x, _mm_setzero_si128());
+    __m128i r = _mm_srl_epi64(x, _mm_cvtsi32_si128(8 * s));
+    r = _mm_or_si128(r, _mm_sll_epi64(high, _mm_cvtsi32_si128(64 - 8 * s)));
+    return _mm_or_si128(r, _mm_srl_epi64(high, _mm_cvtsi32_si128(8 * s - 64)));
 }
 #else
 /* the 8 ASCII digits of x < 10^8, most significant first in memory order, as a 64-bit word
@@ -172,10 +207,11 @@ static inline uint64_t digits8(uint32_t x) {
     uint64_t tens = ((pairs * 103) >> 10) & 0x000f000f000f000full;
     return (tens | ((pairs - 10 * tens) << 8)) | 0x3030303030303030ull;
 }
-static inline u128 digits16(uint32_t hi, uint32_t lo) { return (u128)digits8(hi) | (u128)digits8(lo) << 64; }
+typedef u128 Digits; /* 16 ASCII digits, byte j = digit j */
+static inline Digits digits16(uint32_t hi, uint32_t lo) { return (u128)digits8(hi) | (u128)digits8(lo) << 64; }
+static inline void store16(char *d, Digits x) { memcpy(d, &x, 16); }
+static inline Digits digits_from(Digits x, int s) { return x >> (8 * s); } /* 0 <= s < 16 */
 #endif
-
-static inline void store16(char *d, u128 x) { memcpy(d, &x, 16); }
 
 /* cond ? a : b for a 0/1 cond, as arithmetic: GCC turns a ?: on unpredictable data into a
  * branch, which mispredicts on half of a row's numbers */
@@ -196,6 +232,25 @@ static inline int exact_integer(uint64_t M, int e2, int q) {
     return 1;
 }
 
+/* where layout puts the parts of a positional text, by the exponent x of the first digit
+ * (-5 <= x < 17, index x + 5). x < 0: "0.", -x - 1 zeros and the digits: the first digit at
+ * 1 - x, the point and the shifted copy land past the text at 24 (harmless: the stores run to
+ * p[40] anyway), length 1 - x + n. x >= 0: the digits from 0, the point after the x + 1 of the
+ * integer part and the digits after it again (the tail from byte x on, x capped at 15: the 17th
+ * digit is then the only one after a point), length n + 1, or x + 1 when n <= x + 1 (an
+ * integer: no point). The text's length is n + len_add if n > len_min, else len_min. A table, not arithmetic on x: the choices
+ * between the two forms cost more instructions than the loads */
+typedef struct {
+    int8_t at, dot, shift, len_add, len_min;
+} PositionalLayout;
+#define POS_NEG(x) {(int8_t)(1 - (x)), 24, 0, (int8_t)(1 - (x)), -1}
+#define POS(x) {0, (int8_t)((x) + 1), (int8_t)((x) < 15 ? (x) : 15), 1, (int8_t)((x) + 1)}
+static const PositionalLayout positional[22] = {POS_NEG(-5), POS_NEG(-4), POS_NEG(-3), POS_NEG(-2), POS_NEG(-1),
+                                                POS(0),      POS(1),      POS(2),      POS(3),      POS(4),
+                                                POS(5),      POS(6),      POS(7),      POS(8),      POS(9),
+                                                POS(10),     POS(11),     POS(12),     POS(13),     POS(14),
+                                                POS(15),     POS(16)};
+
 /* the text of the decimal c 10^(x - n + 1) (c has n <= 17 digits, its first of exponent x)
  * at p; returns the end. Positional for -5 <= x < 17 ("0.00012", "12.5", "1200"), else
  * scientific ("1.25e-07", "6e+23"). The digits are made in registers and stored with
@@ -209,20 +264,18 @@ __attribute__((always_inline)) static inline char *layout(uint64_t c, int n, int
     uint64_t lead = c17 / 10000000000000000ull, rest = c17 - lead * 10000000000000000ull;
     uint64_t hi8 = rest / 100000000u;
     char first = (char)('0' + lead);
-    u128 tail = digits16((uint32_t)hi8, (uint32_t)(rest - hi8 * 100000000u));
+    Digits tail = digits16((uint32_t)hi8, (uint32_t)(rest - hi8 * 100000000u));
     if (__builtin_expect(x >= -5 && x < 17, 1)) {
         /* x < 0: "0.", -x - 1 zeros, the digits. x >= 0: the digits, then the point after
          * the x + 1 of the integer part and the digits after it again (for x < 0 these two
          * stores land past the end, at p + 24) */
-        int neg = x < 0;
-        int at = (int)pick(neg, (uint64_t)(1 - x), 0), dot = (int)pick(neg, 24, (uint64_t)(x + 1));
-        int shift = (int)pick(neg, 0, (uint64_t)(x < 15 ? x : 15));
+        const PositionalLayout *L = &positional[x + 5];
         memcpy(p, "0.000000", 8);
-        p[at] = first;
-        store16(p + at + 1, tail);
-        p[dot] = '.';
-        store16(p + dot + 1, tail >> (8 * shift));
-        int len = (int)pick(neg, (uint64_t)(1 - x + n), (uint64_t)(n > x + 1 ? n + 1 : x + 1));
+        p[L->at] = first;
+        store16(p + L->at + 1, tail);
+        p[L->dot] = '.';
+        store16(p + L->dot + 1, digits_from(tail, L->shift));
+        int len = n > L->len_min ? n + L->len_add : L->len_min;
         return p + len;
     }
     p[0] = first;
@@ -249,8 +302,9 @@ typedef struct {
     uint8_t neg, kind;
 } Decimal;
 
-/* the shortest decimal of v (numfmt.h) */
-__attribute__((always_inline)) static inline void decompose(double v, Decimal *d) {
+/* the shortest decimal of v (numfmt.h): every double (decompose, below, takes a shorter way
+ * for most, with the same result) */
+__attribute__((noinline)) static void decompose_general(double v, Decimal *d) {
     uint64_t bits;
     memcpy(&bits, &v, sizeof bits);
     d->neg = (uint8_t)(bits >> 63);
@@ -378,6 +432,80 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
     d->c = c;
     d->n = (int16_t)n;
     d->x = (int16_t)(k - q + n - 1);
+}
+
+/* the shortest decimal of v: decompose_general's, computed the same way, for the doubles
+ * that are most of a row: integers below 2^53 (zero included) as there, and normal doubles
+ * that are not a power of two and not an even significand whose boundaries could be exact
+ * decimals (exp_pow's general flag), through exp_pow and with the common lengths decided
+ * without a branch; every other double goes to decompose_general (tests/test_numfmt_paths.c
+ * checks the two against each other at every exponent) */
+__attribute__((always_inline)) static inline void decompose(double v, Decimal *d) {
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    d->neg = (uint8_t)(bits >> 63);
+    d->kind = 0;
+    if (__builtin_fabs(v) < 0x1p53) { /* as decompose_general */
+        int64_t iv = (int64_t)v;
+        if ((double)iv == v) {
+            uint64_t a = (uint64_t)(iv < 0 ? -iv : iv);
+            int t = ((64 - __builtin_clzll(a | 1)) * 1233) >> 12;
+            int n = t + (a >= pow10_u64[t]);
+            n += n == 0;
+            d->c = a;
+            d->n = (int16_t)n;
+            d->x = (int16_t)(n - 1);
+            return;
+        }
+    }
+    if (!__atomic_load_n(&pow_ready, __ATOMIC_ACQUIRE)) {
+        pthread_once(&pow_once, pow_table_init);
+        __atomic_store_n(&pow_ready, 1, __ATOMIC_RELEASE);
+    }
+    uint64_t frac = bits & ((1ull << 52) - 1);
+    const ExpPower *ep = &exp_pow[(bits >> 52) & 0x7ff];
+    if (__builtin_expect(frac == 0 || (ep->general & (2 | (int32_t)(~frac & 1))), 0)) {
+        decompose_general(v, d);
+        return;
+    }
+    /* X 2^F = mv P 2^-t with mv = 4 m, as decompose_general's, from one 64x128 product;
+     * D = P 2^-t (in units of 2^-F of X per unit of mv) is ep->hi, and the interval is
+     * X +- 2 D, shrunk */
+    const uint64_t one = 1ull << F, shrink = 1ull << (F - 32);
+    uint64_t mv = (frac | (1ull << 52)) << 2;
+    u128 X = (u128)mv * ep->hi + (uint64_t)(((u128)mv * ep->lo) >> 64);
+    uint64_t vi = (uint64_t)(X >> F), vf = (uint64_t)X & (one - 1);
+    uint64_t D2 = 2 * ep->hi;
+    uint64_t up = vi + ((vf + D2 - shrink) >> F);
+    uint64_t low = vi + (uint64_t)(((int64_t)(vf + shrink) - (int64_t)D2 + (int64_t)(one - 1)) >> F);
+    /* the shortest, as decompose_general: k = 0, 1, 2 without a branch, k >= 3 in a loop */
+    uint64_t width = up - low;
+    uint64_t up3 = up / 1000;
+    int k;
+    uint64_t c;
+    if (__builtin_expect(up - up3 * 1000 <= width, 0)) {
+        k = 3;
+        while (k < 19 && up % pow10_u64[k + 1] <= width) k++;
+        c = vi / pow10_u64[k];
+        uint64_t rem = vi - c * pow10_u64[k], tk = pow10_u64[k];
+        if (2 * rem > tk || (2 * rem == tk && (vf || (c & 1)))) c++;
+    } else {
+        uint64_t up1 = up / 10, up2 = up / 100;
+        int ok1 = up - up1 * 10 <= width, ok2 = up - up2 * 100 <= width;
+        k = ok1 + ok2; /* ok2 implies ok1 */
+        uint64_t v1 = vi / 10, v2 = vi / 100;
+        c = pick(ok2, v2, pick(ok1, v1, vi));
+        uint64_t rem = vi - c * pow10_u64[k];
+        uint64_t below = (rem << F) | vf, half = pow10_u64[k] << (F - 1);
+        c += (below > half) | ((below == half) & c);
+    }
+    uint64_t ck = c * pow10_u64[k];
+    c += (ck < low) - (ck > up);
+    int n = 17 + (vi >= pow10_u64[17]) - k;
+    n += c >= pow10_u64[n];
+    d->c = c;
+    d->n = (int16_t)n;
+    d->x = (int16_t)(k - ep->q + n - 1);
 }
 
 /* the text of d at out (NUMFMT_MAX bytes), NUL-terminated; returns its length */
