@@ -38,6 +38,7 @@ typedef struct {
     uint64_t hi, lo; /* P' = hi 2^64 + lo: X 2^F = (4 m P') / 2^64 */
     int32_t q;       /* X = v 10^q */
     int32_t general; /* bit 1: always the general path; bit 0: when m is even */
+    int64_t pad;     /* 32 bytes: the index is a shift */
 } ExpPower;
 static ExpPower exp_pow[2048];
 
@@ -176,12 +177,17 @@ static inline Digits digits16(uint32_t hi, uint32_t lo) {
     __m128i q = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32((int)0xd1b71759)), 45);
     __m128i r = _mm_sub_epi32(x, _mm_mul_epu32(q, _mm_set1_epi32(10000)));
     __m128i v = _mm_or_si128(q, _mm_slli_epi64(r, 32));        /* 32-bit lanes: the 4-digit halves */
+    /* the multipliers of the two pmullw, hidden from GCC, which would otherwise make each of
+     * them a chain of shifts and adds (7 instructions instead of 1) */
+    __m128i c100 = _mm_set1_epi16(100), c2559 = _mm_set1_epi16(2559);
+    __asm__("" : "+x"(c100), "+x"(c2559));
     __m128i t = _mm_srli_epi16(_mm_mulhi_epu16(v, _mm_set1_epi16(5243)), 3);
-    __m128i u = _mm_sub_epi16(v, _mm_mullo_epi16(t, _mm_set1_epi16(100)));
+    __m128i u = _mm_sub_epi16(v, _mm_mullo_epi16(t, c100));
     __m128i w = _mm_or_si128(t, _mm_slli_epi32(u, 16));       /* 16-bit lanes: digit pairs */
     __m128i tens = _mm_mulhi_epu16(w, _mm_set1_epi16(6554));
-    __m128i ones = _mm_sub_epi16(w, _mm_mullo_epi16(tens, _mm_set1_epi16(10)));
-    return _mm_add_epi8(_mm_or_si128(tens, _mm_slli_epi16(ones, 8)), _mm_set1_epi8('0'));
+    /* tens | ones << 8 as one product: 256 w - 2559 tens = 256 (w - 10 tens) + tens */
+    __m128i pairs = _mm_sub_epi16(_mm_slli_epi16(w, 8), _mm_mullo_epi16(tens, c2559));
+    return _mm_add_epi8(pairs, _mm_set1_epi8('0'));
 }
 static inline void store16(char *d, Digits x) { _mm_storeu_si128((__m128i *)(void *)d, x); }
 /* x's bytes from byte s on (0 <= s < 16), zeros after: the 64-bit lanes shifted by counts in
@@ -473,8 +479,10 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
      * X +- 2 D, shrunk */
     const uint64_t one = 1ull << F, shrink = 1ull << (F - 32);
     uint64_t mv = (frac | (1ull << 52)) << 2;
-    u128 X = (u128)mv * ep->hi + (uint64_t)(((u128)mv * ep->lo) >> 64);
-    uint64_t vi = (uint64_t)(X >> F), vf = (uint64_t)X & (one - 1);
+    u128 b = (u128)mv * ep->hi;
+    uint64_t a = (uint64_t)(((u128)mv * ep->lo) >> 64);
+    uint64_t x_lo = (uint64_t)b + a, x_hi = (uint64_t)(b >> 64) + (x_lo < a); /* X 2^F */
+    uint64_t vi = x_hi << (64 - F) | x_lo >> F, vf = x_lo & (one - 1);
     uint64_t D2 = 2 * ep->hi;
     uint64_t up = vi + ((vf + D2 - shrink) >> F);
     uint64_t low = vi + (uint64_t)(((int64_t)(vf + shrink) - (int64_t)D2 + (int64_t)(one - 1)) >> F);
