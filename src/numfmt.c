@@ -489,7 +489,7 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
     /* the shortest, as decompose_general: k = 0, 1, 2 without a branch, k >= 3 in a loop */
     uint64_t width = up - low;
     uint64_t up3 = up / 1000;
-    int k;
+    int k, n;
     uint64_t c;
     if (__builtin_expect(up - up3 * 1000 <= width, 0)) {
         k = 3;
@@ -497,6 +497,10 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
         c = vi / pow10_u64[k];
         uint64_t rem = vi - c * pow10_u64[k], tk = pow10_u64[k];
         if (2 * rem > tk || (2 * rem == tk && (vf || (c & 1)))) c++;
+        /* c may be 10^n here, for n = 0: X's nearest power of ten itself (0.99999999999999991e-307
+         * is "1e-307"; tests/test_numfmt_paths.c) */
+        n = 17 + (vi >= pow10_u64[17]) - k;
+        n += c >= pow10_u64[n];
     } else {
         uint64_t up1 = up / 10, up2 = up / 100;
         int ok1 = up - up1 * 10 <= width, ok2 = up - up2 * 100 <= width;
@@ -506,40 +510,42 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
         uint64_t rem = vi - c * pow10_u64[k];
         uint64_t below = (rem << F) | vf, half = pow10_u64[k] << (F - 1);
         c += (below > half) | ((below == half) & c);
+        n = 17 + (vi >= pow10_u64[17]) - k;
     }
-    uint64_t ck = c * pow10_u64[k];
-    c += (ck < low) - (ck > up);
-    int n = 17 + (vi >= pow10_u64[17]) - k;
-    n += c >= pow10_u64[n];
+    /* unlike decompose_general's, this interval is symmetric about X (low = ceil(X - h), up =
+     * floor(X + h), the same h): the multiple of 10^k nearest to X is at most as far from X
+     * as the one in the interval, so it is in the interval too (an integer within h of X),
+     * and no step inward is needed. Nor is c rounded up to 10^n for k <= 2 (n >= 15): c 10^k
+     * would be a multiple of 10^(k+1) in the interval, and k is the largest with one. So c
+     * has exactly n digits there (vi >= 10^16) */
     d->c = c;
     d->n = (int16_t)n;
     d->x = (int16_t)(k - ep->q + n - 1);
 }
 
-/* the text of d at out (NUMFMT_MAX bytes), NUL-terminated; returns its length */
-__attribute__((always_inline)) static inline int write_decimal(const Decimal *d, char *out) {
-    char *p = out;
+/* the text of d at out (NUMFMT_MAX bytes, not NUL-terminated); returns its end */
+__attribute__((always_inline)) static inline char *write_text(const Decimal *d, char *p) {
     if (__builtin_expect(d->kind, 0)) {
         if (d->kind == 1 && d->neg) *p++ = '-';
         memcpy(p, d->kind == 2 ? "nan" : "inf", 4); /* NaN: no sign */
-        return (int)(p - out) + 3;
+        return p + 3;
     }
     /* the sign without a branch: '-' is stored always, kept for a negative v */
     *p = '-';
     p += d->neg;
     if (d->c == 0) { /* zero: often a whole column (a silent muscle's force, activation...) */
-        memcpy(p, "0", 2);
-        return (int)(p - out) + 1;
+        *p = '0';
+        return p + 1;
     }
-    p = layout(d->c, d->n, d->x, p);
-    *p = '\0';
-    return (int)(p - out);
+    return layout(d->c, d->n, d->x, p);
 }
 
 int numfmt_double(double v, char *out) {
     Decimal d;
     decompose(v, &d);
-    return write_decimal(&d, out);
+    char *end = write_text(&d, out);
+    *end = '\0';
+    return (int)(end - out);
 }
 
 size_t numfmt_row(const double *values, int n, char *line) {
@@ -554,7 +560,7 @@ size_t numfmt_row(const double *values, int n, char *line) {
         int m = n - b < BLOCK ? n - b : BLOCK;
         for (int k = 0; k < m; k++) decompose(values[b + k], &d[k]);
         for (int k = 0; k < m; k++) {
-            p += write_decimal(&d[k], p);
+            p = write_text(&d[k], p);
             *p++ = ',';
         }
     }
