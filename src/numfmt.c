@@ -257,6 +257,13 @@ static const PositionalLayout positional[22] = {POS_NEG(-5), POS_NEG(-4), POS_NE
                                                 POS(10),     POS(11),     POS(12),     POS(13),     POS(14),
                                                 POS(15),     POS(16)};
 
+/* x / 100 and x / 1000 for x < 2^58 (X is below 2 10^17), one product and one shift each:
+ * floor(x ceil(2^70 / 100) / 2^70) = floor(x / 100) as the excess, x 99 / (100 2^70), is
+ * below 2^-12 < 1 / 100 (likewise 2^73 / 1000); C's / has to allow every 64-bit x, which
+ * needs a shift more */
+static inline uint64_t div100(uint64_t x) { return (uint64_t)(((u128)x * 11805916207174113035ull) >> 64) >> 6; }
+static inline uint64_t div1000(uint64_t x) { return (uint64_t)(((u128)x * 9444732965739290428ull) >> 64) >> 9; }
+
 /* the text of the decimal c 10^(x - n + 1) (c has n <= 17 digits, its first of exponent x)
  * at p; returns the end. Positional for -5 <= x < 17 ("0.00012", "12.5", "1200"), else
  * scientific ("1.25e-07", "6e+23"). The digits are made in registers and stored with
@@ -488,8 +495,8 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
     uint64_t low = vi + (uint64_t)(((int64_t)(vf + shrink) - (int64_t)D2 + (int64_t)(one - 1)) >> F);
     /* the shortest, as decompose_general: k = 0, 1, 2 without a branch, k >= 3 in a loop */
     uint64_t width = up - low;
-    uint64_t up3 = up / 1000;
-    int k, n;
+    uint64_t up3 = div1000(up);
+    int k, n, x;
     uint64_t c;
     if (__builtin_expect(up - up3 * 1000 <= width, 0)) {
         k = 3;
@@ -501,16 +508,19 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
          * is "1e-307"; tests/test_numfmt_paths.c) */
         n = 17 + (vi >= pow10_u64[17]) - k;
         n += c >= pow10_u64[n];
+        x = k - ep->q + n - 1;
     } else {
-        uint64_t up1 = up / 10, up2 = up / 100;
+        uint64_t up1 = up / 10, up2 = div100(up);
         int ok1 = up - up1 * 10 <= width, ok2 = up - up2 * 100 <= width;
         k = ok1 + ok2; /* ok2 implies ok1 */
-        uint64_t v1 = vi / 10, v2 = vi / 100;
+        uint64_t v1 = vi / 10, v2 = div100(vi);
         c = pick(ok2, v2, pick(ok1, v1, vi));
         uint64_t rem = vi - c * pow10_u64[k];
         uint64_t below = (rem << F) | vf, half = pow10_u64[k] << (F - 1);
         c += (below > half) | ((below == half) & c);
-        n = 17 + (vi >= pow10_u64[17]) - k;
+        int big = vi >= pow10_u64[17];
+        n = 17 + big - k;
+        x = 16 + big - ep->q; /* k - q + n - 1 */
     }
     /* unlike decompose_general's, this interval is symmetric about X (low = ceil(X - h), up =
      * floor(X + h), the same h): the multiple of 10^k nearest to X is at most as far from X
@@ -520,7 +530,7 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
      * has exactly n digits there (vi >= 10^16) */
     d->c = c;
     d->n = (int16_t)n;
-    d->x = (int16_t)(k - ep->q + n - 1);
+    d->x = (int16_t)x;
 }
 
 /* the text of d at out (NUMFMT_MAX bytes, not NUL-terminated); returns its end */
