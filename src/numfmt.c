@@ -263,6 +263,12 @@ static const PositionalLayout positional[22] = {POS_NEG(-5), POS_NEG(-4), POS_NE
  * needs a shift more */
 static inline uint64_t div100(uint64_t x) { return (uint64_t)(((u128)x * 11805916207174113035ull) >> 64) >> 6; }
 static inline uint64_t div1000(uint64_t x) { return (uint64_t)(((u128)x * 9444732965739290428ull) >> 64) >> 9; }
+/* x / 10^8 for x < 2^57, y / 10^8 for y < 10^9, one product each: floor(x ceil(2^90 /
+ * 10^8) / 2^90) (the excess is below x / 2^90 < 2^-33), and floor(y 1441151881 / 2^57)
+ * (1441151881 = ceil(2^57 / 10^8), the excess below 10^9 0.25 / 2^57 < 10^-8);
+ * tests/test_numfmt_paths.c checks every y and these four at the edges of their ranges */
+static inline uint64_t div1e8(uint64_t x) { return (uint64_t)(((u128)x * 12379400392853802749ull) >> 64) >> 26; }
+static inline uint32_t div1e8_small(uint32_t y) { return (uint32_t)(((uint64_t)y * 1441151881u) >> 57); }
 
 /* the text of the decimal c 10^(x - n + 1) (c has n <= 17 digits, its first of exponent x)
  * at p; returns the end. Positional for -5 <= x < 17 ("0.00012", "12.5", "1200"), else
@@ -274,10 +280,12 @@ __attribute__((always_inline)) static inline char *layout(uint64_t c, int n, int
     /* the 17 digits of c 10^(17 - n): the first, and the other 16 as a 128-bit word whose
      * byte j is digit j + 1 */
     uint64_t c17 = c * pow10_u64[17 - n];
-    uint64_t lead = c17 / 10000000000000000ull, rest = c17 - lead * 10000000000000000ull;
-    uint64_t hi8 = rest / 100000000u;
+    /* c17 < 10^17 split at 10^8, and its upper 9 digits again */
+    uint64_t hi9 = div1e8(c17);
+    uint32_t lo8 = (uint32_t)(c17 - hi9 * 100000000u);
+    uint32_t lead = div1e8_small((uint32_t)hi9), hi8 = (uint32_t)hi9 - lead * 100000000u;
     char first = (char)('0' + lead);
-    Digits tail = digits16((uint32_t)hi8, (uint32_t)(rest - hi8 * 100000000u));
+    Digits tail = digits16(hi8, lo8);
     if (__builtin_expect(x >= -5 && x < 17, 1)) {
         /* x < 0: "0.", -x - 1 zeros, the digits. x >= 0: the digits, then the point after
          * the x + 1 of the integer part and the digits after it again (for x < 0 these two
@@ -308,7 +316,8 @@ __attribute__((always_inline)) static inline char *layout(uint64_t c, int n, int
 }
 
 /* a double as a decimal: v = (-1)^neg c 10^(x - n + 1), c of n digits (the first of exponent
- * x); kind 1 = infinity, 2 = NaN (c, n, x unused) */
+ * x); n = 0 for zero (c = 0) and for kind 1 = infinity, 2 = NaN (c, x unused): the text
+ * writer's one test for the rare forms */
 typedef struct {
     uint64_t c;
     int16_t n, x;
@@ -330,10 +339,9 @@ __attribute__((noinline)) static void decompose_general(double v, Decimal *d) {
         if ((double)iv == v) {
             uint64_t a = (uint64_t)(iv < 0 ? -iv : iv);
             /* its digits: t = floor(log10(2) * bits) is the count or one more (1233 / 2^12 ~
-             * log10 2); zero has one */
+             * log10 2); zero gets 0 (Decimal) */
             int t = ((64 - __builtin_clzll(a | 1)) * 1233) >> 12;
             int n = t + (a >= pow10_u64[t]);
-            n += n == 0;
             d->c = a;
             d->n = (int16_t)n;
             d->x = (int16_t)(n - 1);
@@ -344,6 +352,7 @@ __attribute__((noinline)) static void decompose_general(double v, Decimal *d) {
     int bexp = (int)((bits >> 52) & 0x7ff);
     if (__builtin_expect(bexp == 0x7ff, 0)) {
         d->kind = frac ? 2 : 1;
+        d->n = 0;
         return;
     }
     if (!__atomic_load_n(&pow_ready, __ATOMIC_ACQUIRE)) {
@@ -464,7 +473,6 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
             uint64_t a = (uint64_t)(iv < 0 ? -iv : iv);
             int t = ((64 - __builtin_clzll(a | 1)) * 1233) >> 12;
             int n = t + (a >= pow10_u64[t]);
-            n += n == 0;
             d->c = a;
             d->n = (int16_t)n;
             d->x = (int16_t)(n - 1);
@@ -535,19 +543,19 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
 
 /* the text of d at out (NUMFMT_MAX bytes, not NUL-terminated); returns its end */
 __attribute__((always_inline)) static inline char *write_text(const Decimal *d, char *p) {
-    if (__builtin_expect(d->kind, 0)) {
-        if (d->kind == 1 && d->neg) *p++ = '-';
+    /* the sign without a branch: '-' is stored always, kept for a negative v */
+    *p = '-';
+    if (__builtin_expect(d->n == 0, 0)) {
+        if (d->kind == 0) { /* zero: often a whole column (a silent muscle's force, activation...) */
+            p += d->neg;
+            *p = '0';
+            return p + 1;
+        }
+        p += d->kind == 1 && d->neg;
         memcpy(p, d->kind == 2 ? "nan" : "inf", 4); /* NaN: no sign */
         return p + 3;
     }
-    /* the sign without a branch: '-' is stored always, kept for a negative v */
-    *p = '-';
-    p += d->neg;
-    if (d->c == 0) { /* zero: often a whole column (a silent muscle's force, activation...) */
-        *p = '0';
-        return p + 1;
-    }
-    return layout(d->c, d->n, d->x, p);
+    return layout(d->c, d->n, d->x, p + d->neg);
 }
 
 int numfmt_double(double v, char *out) {

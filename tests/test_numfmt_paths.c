@@ -8,6 +8,7 @@
  *    power of two;
  *  - decimals of 1..17 significant digits at every decimal exponent, read by strtod, and
  *    their neighbours (the ties and near-ties of the rounding to the nearest);
+ *  - the divisions by constants done as one product (numfmt.c div100 ... div1e8_small);
  *  - the fast path must have been taken for most of them, and with each of its lengths
  *    (k = 0, 1, 2 digits dropped from X, and the loop for k >= 3): otherwise this test would
  *    compare the general path with itself. */
@@ -98,6 +99,29 @@ static int test_decimals(void) {
     return 0;
 }
 
+/* the divisions by a constant as one product and a shift (numfmt.c div100, div1000 for x <
+ * 2^58, div1e8 for x < 2^57, div1e8_small for y < 10^9), against C's division: every y, and
+ * random x, x at a multiple of the divisor and one below it */
+static int test_divisions(void) {
+    for (uint32_t y = 0; y < 1000000000u; y++)
+        if (div1e8_small(y) != y / 100000000u) {
+            fprintf(stderr, "div1e8_small(%u) = %u\n", y, div1e8_small(y));
+            return 1;
+        }
+    for (long k = 0; k < 20000000; k++) {
+        uint64_t r = rnd(), x = r >> 6; /* < 2^58 */
+        if (k % 3 == 1) x = x / 100000000u * 100000000u;
+        if (k % 3 == 2) x = x / 100000000u * 100000000u - 1;
+        if (k % 5 == 0) x = (1ull << 58) - 1 - (r & 0xffff);
+        ENSURE(div100(x) == x / 100 && div1000(x) == x / 1000);
+        ENSURE(div100(x / 1000 * 1000 - 1) == (x / 1000 * 1000 - 1) / 100);
+        ENSURE(div1000(x / 1000 * 1000 - 1) == (x / 1000 * 1000 - 1) / 1000);
+        x >>= 1; /* < 2^57 */
+        ENSURE(div1e8(x) == x / 100000000u);
+    }
+    return 0;
+}
+
 static int test_coverage(void) {
     fprintf(stderr, "numfmt paths: %ld doubles compared, %ld through the fast path (k = 0: %ld, 1: %ld, 2: %ld, >= 3: %ld)\n",
             g_compared, g_fast, g_fast_k[0], g_fast_k[1], g_fast_k[2], g_fast_k[3]);
@@ -107,4 +131,4 @@ static int test_coverage(void) {
     return 0;
 }
 
-TEST_MAIN(test_every_exponent, test_decimals, test_coverage)
+TEST_MAIN(test_every_exponent, test_decimals, test_coverage, test_divisions)
