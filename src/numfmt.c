@@ -219,10 +219,6 @@ static inline void store16(char *d, Digits x) { memcpy(d, &x, 16); }
 static inline Digits digits_from(Digits x, int s) { return x >> (8 * s); } /* 0 <= s < 16 */
 #endif
 
-/* cond ? a : b for a 0/1 cond, as arithmetic: GCC turns a ?: on unpredictable data into a
- * branch, which mispredicts on half of a row's numbers */
-static inline uint64_t pick(int cond, uint64_t a, uint64_t b) { return b ^ ((a ^ b) & (0 - (uint64_t)cond)); }
-
 /* 1 if M 2^e2 10^q is an integer (exactly; M < 2^56): M 5^q 2^(e2 + q) needs enough
  * factors 2 (decided first: for a value below about 2^53 that alone says no), and for q < 0
  * the factor 5^-q */
@@ -522,7 +518,8 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
         int ok1 = up - up1 * 10 <= width, ok2 = up - up2 * 100 <= width;
         k = ok1 + ok2; /* ok2 implies ok1 */
         uint64_t v1 = vi / 10, v2 = div100(vi);
-        c = pick(ok2, v2, pick(ok1, v1, vi));
+        const uint64_t cs[3] = {vi, v1, v2}; /* fewer instructions than a pick of picks */
+        c = cs[k];
         uint64_t rem = vi - c * pow10_u64[k];
         uint64_t below = (rem << F) | vf, half = pow10_u64[k] << (F - 1);
         c += (below > half) | ((below == half) & c);
