@@ -26,6 +26,15 @@ static int pow_exp[NPOW];
 static pthread_once_t pow_once = PTHREAD_ONCE_INIT;
 static int pow_ready; /* set (release) once pow_once has run: the fast path skips the call */
 
+static void pow_table_init(void);
+/* the tables, made on first use (decompose_general checks, decompose's callers check once) */
+static inline void ensure_tables(void) {
+    if (!__atomic_load_n(&pow_ready, __ATOMIC_ACQUIRE)) {
+        pthread_once(&pow_once, pow_table_init);
+        __atomic_store_n(&pow_ready, 1, __ATOMIC_RELEASE);
+    }
+}
+
 /* the same powers per biased binary exponent of a normal double (the fast path of
  * decompose): for bexp, q = 16 - floor(e2 log10 2) and the 128-bit power P of pow_hi/pow_lo
  * already shifted right by t - 64 (2..7 for every normal double), so that X 2^F = (4 m
@@ -351,10 +360,7 @@ __attribute__((noinline)) static void decompose_general(double v, Decimal *d) {
         d->n = 0;
         return;
     }
-    if (!__atomic_load_n(&pow_ready, __ATOMIC_ACQUIRE)) {
-        pthread_once(&pow_once, pow_table_init);
-        __atomic_store_n(&pow_ready, 1, __ATOMIC_RELEASE);
-    }
+    ensure_tables();
     uint64_t m;
     int e;
     if (bexp) {
@@ -457,7 +463,7 @@ __attribute__((noinline)) static void decompose_general(double v, Decimal *d) {
  * that are not a power of two and not an even significand whose boundaries could be exact
  * decimals (exp_pow's general flag), through exp_pow and with the common lengths decided
  * without a branch; every other double goes to decompose_general (tests/test_numfmt_paths.c
- * checks the two against each other at every exponent) */
+ * checks the two against each other at every exponent). The caller has run ensure_tables */
 __attribute__((always_inline)) static inline void decompose(double v, Decimal *d) {
     uint64_t bits;
     memcpy(&bits, &v, sizeof bits);
@@ -474,10 +480,6 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
             d->x = (int16_t)(n - 1);
             return;
         }
-    }
-    if (!__atomic_load_n(&pow_ready, __ATOMIC_ACQUIRE)) {
-        pthread_once(&pow_once, pow_table_init);
-        __atomic_store_n(&pow_ready, 1, __ATOMIC_RELEASE);
     }
     uint64_t frac = bits & ((1ull << 52) - 1);
     const ExpPower *ep = &exp_pow[(bits >> 52) & 0x7ff];
@@ -557,6 +559,7 @@ __attribute__((always_inline)) static inline char *write_text(const Decimal *d, 
 
 int numfmt_double(double v, char *out) {
     Decimal d;
+    ensure_tables();
     decompose(v, &d);
     char *end = write_text(&d, out);
     *end = '\0';
@@ -571,6 +574,7 @@ size_t numfmt_row(const double *values, int n, char *line) {
     enum { BLOCK = 16 };
     Decimal d[BLOCK];
     char *p = line;
+    ensure_tables();
     for (int b = 0; b < n; b += BLOCK) {
         int m = n - b < BLOCK ? n - b : BLOCK;
         for (int k = 0; k < m; k++) decompose(values[b + k], &d[k]);
