@@ -9,6 +9,7 @@
  *    shortest length round-trips, ours has the same digits and exponent, laid out by the
  *    stated rule (positional for exponents -5..16, else d.ddde+XX), so a wrong digit, a
  *    misplaced point or a missing zero fails even when the text would read back right;
+ *  - decimals of exactly 15, 16 and 17 significant digits at every exponent, and neighbours;
  *  - the integer path (|v| < 2^53) against printf("%.0f") at every length, and every 4-digit
  *    group through each lane of the digit writer (src/numfmt.c digits8);
  *  - numfmt_row against numfmt_double joined by ',' across its block boundaries;
@@ -290,6 +291,25 @@ static int test_decimal_like(void) {
     return 0;
 }
 
+/* decimals of exactly 15, 16 and 17 significant digits (a simulation's numbers: the row's
+ * are 15-17 digits but for its zeros and integers) at every decimal exponent, as strtod reads
+ * them, and their neighbours: each against printf's shortest correctly rounded digits */
+static int test_significant_digits(void) {
+    char t[64];
+    for (int p = 15; p <= 17; p++)
+        for (int k = 0; k < 12000; k++) {
+            uint64_t lo = 1;
+            for (int j = 1; j < p; j++) lo *= 10; /* 10^(p-1) */
+            uint64_t m = lo + rnd() % (9 * lo);
+            int e = (int)(rnd() % 633) - 324 - p + 1; /* the first digit's exponent: -324..308 */
+            snprintf(t, sizeof t, "%llue%d", (unsigned long long)m, e);
+            double v = strtod(t, NULL);
+            if (!isfinite(v) || v == 0) continue;
+            if (check_one(v, 1) || check_one(nextafter(v, 0), 1) || check_one(-nextafter(v, INFINITY), 1)) return 1;
+        }
+    return 0;
+}
+
 /* integers |v| < 2^53 take their own path (numfmt.c): every length, both signs, the ends,
  * against printf("%.0f"), which prints such an integer exactly; then every 4-digit group
  * 0000..9999 in each of the digit writer's four lanes (16-digit integers 1gggg gggg gggg ggg0
@@ -380,4 +400,4 @@ static int test_row(void) {
 }
 
 TEST_MAIN(test_exact_texts, test_special_values, test_edges, test_random_bits, test_every_exponent,
-          test_decimal_like, test_integers, test_row)
+          test_decimal_like, test_significant_digits, test_integers, test_row)
