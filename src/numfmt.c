@@ -469,11 +469,19 @@ __attribute__((always_inline)) static inline void decompose(double v, Decimal *d
     memcpy(&bits, &v, sizeof bits);
     d->neg = (uint8_t)(bits >> 63);
     d->kind = 0;
-    if (__builtin_fabs(v) < 0x1p53) { /* as decompose_general */
+    if ((bits << 1) == 0) { /* +-0, as decompose_general makes it */
+        d->c = 0;
+        d->n = 0;
+        d->x = -1;
+        return;
+    }
+    /* integers 1 <= |a| < 2^53, as decompose_general (below 1 only zero is one: the
+     * conversions are left out for the many numbers of a row below 1) */
+    if ((uint32_t)((bits >> 52) & 0x7ff) - 1023u < 53u) {
         int64_t iv = (int64_t)v;
         if ((double)iv == v) {
             uint64_t a = (uint64_t)(iv < 0 ? -iv : iv);
-            int t = ((64 - __builtin_clzll(a | 1)) * 1233) >> 12;
+            int t = ((64 - __builtin_clzll(a)) * 1233) >> 12;
             int n = t + (a >= pow10_u64[t]);
             d->c = a;
             d->n = (int16_t)n;

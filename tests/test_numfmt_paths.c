@@ -6,6 +6,7 @@
  *  - every normal binary exponent (1..2046) with random significands: uniform ones, short
  *    ones (many trailing zero bits: exact decimals such as 0.375), and ones next to a
  *    power of two;
+ *  - zeros, integers below 2^53 and their neighbours;
  *  - decimals of 1..17 significant digits at every decimal exponent, read by strtod, and
  *    their neighbours (the ties and near-ties of the rounding to the nearest);
  *  - the divisions by constants done as one product (numfmt.c div100 ... div1e8_small);
@@ -79,6 +80,17 @@ static int test_every_exponent(void) {
     return 0;
 }
 
+/* zeros and integers: the fast path's own tests for them */
+static int test_zeros_and_integers(void) {
+    ENSURE(!same(0.0) && !same(-0.0));
+    for (int e = 0; e < 53; e++)
+        for (int k = 0; k < 2000; k++) {
+            double a = ldexp(1.0, e) + (double)(rnd() % (1ull << (e < 40 ? e : 40)));
+            if (same(a) || same(-a) || same(a + 0.5) || same(nextafter(a, 0))) return 1;
+        }
+    return 0;
+}
+
 static int test_decimals(void) {
     char t[64];
     for (int e = -330; e <= 310; e++)
@@ -131,4 +143,4 @@ static int test_coverage(void) {
     return 0;
 }
 
-TEST_MAIN(test_every_exponent, test_decimals, test_coverage, test_divisions)
+TEST_MAIN(test_every_exponent, test_zeros_and_integers, test_decimals, test_coverage, test_divisions)
