@@ -130,7 +130,7 @@ static int check_one(double v, int shortest) {
         }
         /* digits of ours, trailing zeros of an integer part dropped */
         char mant[NUMFMT_MAX];
-        snprintf(mant, sizeof mant, "%s", buf);
+        memcpy(mant, buf, (size_t)n + 1); /* n < NUMFMT_MAX, checked above */
         char *e = strchr(mant, 'e');
         if (e) *e = '\0';
         char *dot = strchr(mant, '.');
