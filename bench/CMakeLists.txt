@@ -16,6 +16,11 @@ add_executable(elbow_bench_render_aa bench_render_aa.c)
 set_target_properties(elbow_bench_render_aa PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(elbow_bench_render_aa PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(elbow_bench_render_aa PRIVATE elbowsim_static)
+# wall and CPU time per drawn frame (issue 16, frames): build/bench/elbow_bench_frames [frames] [antialias]
+add_executable(elbow_bench_frames bench_frames.c)
+set_target_properties(elbow_bench_frames PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(elbow_bench_frames PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(elbow_bench_frames PRIVATE elbowsim_static)
 endif()
 
 # static optimisation per frame (issue 15): build/bench/elbow_bench_staticopt [frames]

@@ -20,15 +20,19 @@
 
 /* ------------------------------------------------------------- box filter --- */
 
-/* f x f mean of one frame with f a compile-time constant (the division becomes a multiply) */
+/* The box filter over output pixels x0 <= x < x1, y0 <= y < y1 of a frame of w pixels a row
+ * (the source has f*w samples a row). */
+
+/* f x f means with f a compile-time constant (the division becomes a multiply) */
 static inline __attribute__((always_inline)) void box_filter_const(const unsigned char *restrict src, const int f, int w,
-                                                                   int h, unsigned char *restrict dst) {
+                                                                   int x0, int y0, int x1, int y1,
+                                                                   unsigned char *restrict dst) {
     const size_t sw = (size_t)w * (size_t)f; /* [px] source row */
     const unsigned n = (unsigned)(f * f);
-    for (int y = 0; y < h; y++) {
+    for (int y = y0; y < y1; y++) {
         const unsigned char *row = src + (size_t)y * (size_t)f * sw * 4;
         unsigned char *d = dst + (size_t)y * (size_t)w * 4;
-        for (int x = 0; x < w; x++) {
+        for (int x = x0; x < x1; x++) {
             unsigned r = n / 2, g = n / 2, b = n / 2;
             for (int j = 0; j < f; j++) {
                 const unsigned char *p = row + ((size_t)j * sw + (size_t)x * (size_t)f) * 4;
@@ -48,15 +52,16 @@ static inline __attribute__((always_inline)) void box_filter_const(const unsigne
 
 /* f = 2: four output pixels per step from two 8-pixel source rows, in 16-bit lanes
  * ((a + b + c + d + 2) >> 2 per channel, as the plain loop); the row's tail in the plain loop */
-static void box_filter_2(const unsigned char *restrict src, int w, int h, unsigned char *restrict dst) {
+static void box_filter_2(const unsigned char *restrict src, int w, int x0, int y0, int x1, int y1,
+                         unsigned char *restrict dst) {
 #ifdef __SSE2__
     const size_t sw = (size_t)w * 2;
     const __m128i zero = _mm_setzero_si128(), two = _mm_set1_epi16(2), alpha = _mm_set1_epi32((int)0xFF000000u);
-    for (int y = 0; y < h; y++) {
+    for (int y = y0; y < y1; y++) {
         const unsigned char *r0 = src + (size_t)(2 * y) * sw * 4, *r1 = r0 + sw * 4;
         unsigned char *d = dst + (size_t)y * (size_t)w * 4;
-        int x = 0;
-        for (; x + 4 <= w; x += 4) {
+        int x = x0;
+        for (; x + 4 <= x1; x += 4) {
             const __m128i a0 = _mm_loadu_si128((const __m128i *)(r0 + 8 * x));
             const __m128i a1 = _mm_loadu_si128((const __m128i *)(r0 + 8 * x + 16));
             const __m128i b0 = _mm_loadu_si128((const __m128i *)(r1 + 8 * x));
@@ -73,34 +78,41 @@ static void box_filter_2(const unsigned char *restrict src, int w, int h, unsign
             o1 = _mm_srli_epi16(_mm_add_epi16(o1, two), 2);
             _mm_storeu_si128((__m128i *)(d + 4 * x), _mm_or_si128(_mm_packus_epi16(o0, o1), alpha));
         }
-        for (; x < w; x++) {
+        for (; x < x1; x++) {
             for (int c = 0; c < 3; c++)
                 d[4 * x + c] = (unsigned char)((r0[8 * x + c] + r0[8 * x + 4 + c] + r1[8 * x + c] + r1[8 * x + 4 + c] + 2) >> 2);
             d[4 * x + 3] = 255;
         }
     }
 #else
-    box_filter_const(src, 2, w, h, dst);
+    box_filter_const(src, 2, w, x0, y0, x1, y1, dst);
 #endif
 }
 
-void frame_box_filter(const unsigned char *src, int f, int w, int h, unsigned char *dst) {
+void frame_box_filter_rect(const unsigned char *src, int f, int w, int h, unsigned char *dst, int x0, int y0, int x1,
+                           int y1) {
+    if (x0 < 0) x0 = 0;
+    if (y0 < 0) y0 = 0;
+    if (x1 > w) x1 = w;
+    if (y1 > h) y1 = h;
+    if (x1 <= x0 || y1 <= y0) return;
     switch (f) {
-    case 1: {
-        if (src != dst) memcpy(dst, src, (size_t)w * (size_t)h * 4);
-        size_t npx = (size_t)w * (size_t)h;
-        for (size_t k = 0; k < npx; k++) dst[4 * k + 3] = 255;
+    case 1:
+        for (int y = y0; y < y1; y++) {
+            const size_t o = ((size_t)y * (size_t)w + (size_t)x0) * 4, npx = (size_t)(x1 - x0);
+            if (src != dst) memcpy(dst + o, src + o, npx * 4);
+            for (size_t k = 0; k < npx; k++) dst[o + 4 * k + 3] = 255;
+        }
         return;
-    }
-    case 2: box_filter_2(src, w, h, dst); return;
-    case 3: box_filter_const(src, 3, w, h, dst); return;
-    case 4: box_filter_const(src, 4, w, h, dst); return;
+    case 2: box_filter_2(src, w, x0, y0, x1, y1, dst); return;
+    case 3: box_filter_const(src, 3, w, x0, y0, x1, y1, dst); return;
+    case 4: box_filter_const(src, 4, w, x0, y0, x1, y1, dst); return;
     default: {
         /* any other factor (render.c caps it at 4): the same mean, f at run time */
         const size_t sw = (size_t)w * (size_t)f;
         const unsigned n = (unsigned)(f * f);
-        for (int y = 0; y < h; y++)
-            for (int x = 0; x < w; x++) {
+        for (int y = y0; y < y1; y++)
+            for (int x = x0; x < x1; x++) {
                 unsigned acc[3] = {n / 2, n / 2, n / 2};
                 for (int j = 0; j < f; j++)
                     for (int i = 0; i < f; i++)
@@ -112,6 +124,10 @@ void frame_box_filter(const unsigned char *src, int f, int w, int h, unsigned ch
             }
     }
     }
+}
+
+void frame_box_filter(const unsigned char *src, int f, int w, int h, unsigned char *dst) {
+    frame_box_filter_rect(src, f, w, h, dst, 0, 0, w, h);
 }
 
 /* ------------------------------------------------------------------- PNG --- */

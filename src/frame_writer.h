@@ -20,6 +20,10 @@
  * f = 1 only sets dst alpha (src may then be dst). f = 2 runs on SSE2 where the compiler
  * targets it (every x86-64), with the same integer result as the plain loop. */
 void frame_box_filter(const unsigned char *src, int f, int w, int h, unsigned char *dst);
+/* the same for the output pixels x0 <= x < x1, y0 <= y < y1 only (clipped to the frame); the
+ * others of dst are left as they are */
+void frame_box_filter_rect(const unsigned char *src, int f, int w, int h, unsigned char *dst, int x0, int y0, int x1,
+                           int y1);
 
 /* rgba: w*h*4 bytes, top row first; 0, or ELBOW_EXIT_OUTPUT / ELBOW_EXIT_RENDER with the path */
 int frame_png_write(const unsigned char *rgba, int w, int h, const char *path, ElbowError *err);

@@ -30,6 +30,7 @@
 #include "interrupt.h"
 #include "output.h"
 
+#define GL_GLEXT_PROTOTYPES 1 /* glext.h (through osmesa.h): the GL 3-4.4 entry points libOSMesa exports */
 #include <GL/osmesa.h>
 #include <png.h>
 
@@ -61,6 +62,7 @@ extern char **environ;
 #define RENDER_LOAD_MAX_LEN 0.25   /* [m] longest arrow */
 #define RENDER_TARGET_DROP 0.05    /* [m] without meshes, named views look this far below the trochlea */
 #define RENDER_MAX_POLYLINE 256    /* points of one drawn muscle path */
+#define RENDER_MAX_MARKS (8 + ELBOW_MAX_LOADS) /* overlay rectangles of one frame (text, colour bar, load labels) */
 
 /* LeakSanitizer hook (ASan builds, .ci/run uses detect_leaks=1): OSMesa in Mesa 22 never
  * frees the framebuffer it makes in OSMesaMakeCurrent and a few driver objects; those are
@@ -71,12 +73,17 @@ __attribute__((visibility("default"))) const char *__lsan_default_suppressions(v
     return "leak:libOSMesa.so\n";
 }
 
+/* [px] a rectangle of the GL buffer, top row first: columns x0 <= x < x1, rows y0 <= y < y1 */
+typedef struct {
+    int x0, y0, x1, y1;
+} PxRect;
+
 struct Renderer {
     OSMesaContext ctx;
     unsigned char *pixels;               /* [width*height*4] RGBA frame, top row first */
     int width, height;
     int ss;                              /* supersampling factor per axis (1 = GL draws into pixels) */
-    unsigned char *glbuf;                /* [ss*width * ss*height * 4] GL buffer when ss > 1, else pixels */
+    unsigned char *glbuf;                /* [ss*width * ss*height * 4] RGBA GL buffer (samples), top row first */
     int gl_w, gl_h;                      /* [px] GL buffer size */
     int nlabels;                         /* load labels of the frame being drawn */
     double label_at[ELBOW_MAX_LOADS][3]; /* [m] world: arrow tips */
@@ -93,6 +100,18 @@ struct Renderer {
     double view[16], proj[16];           /* column-major camera of the last frame */
     double center[3];                    /* [m] world: named views aim here (frame_view) */
     double grid_y;                       /* [m] world height of the ground grid */
+    double near_m;                       /* [m] near plane of the last frame's projection */
+    /* Drawing into a framebuffer object (render_create sets it up when GL has
+     * ARB_clip_control and ARB_clear_texture; 0 = OSMesa's own buffer, cleared whole): colour
+     * and depth textures of gl_w x gl_h, top row first (clip origin upper left), cleared and
+     * read back only where this frame or the last one drew (see render_draw). */
+    GLuint fbo, color_tex, depth_tex;
+    unsigned char winsys_px[4];          /* OSMesa's own 1x1 buffer when drawing into fbo */
+    PxRect drawn;                        /* [px, GL buffer] where the last frame could draw */
+    int drawn_valid;                     /* 1: the last frame was drawn whole into fbo, glbuf and pixels */
+    PxRect marks[RENDER_MAX_MARKS];      /* [px, frame] where the overlay wrote into pixels this frame */
+    int nmarks;                          /* RENDER_MAX_MARKS + 1: more than fit (the next frame filters all) */
+    double mesh_lo[ELBOW_MAX_BODIES][3], mesh_hi[ELBOW_MAX_BODIES][3]; /* [m, body frame] mesh boxes */
 };
 
 /* ------------------------------------------------------------------ bitmap font --- */
@@ -199,6 +218,25 @@ static void draw_text(unsigned char *px, int w, int h, int x0, int y0, int scale
                         }
                 }
         }
+}
+
+/* notes that the overlay writes into the frame's rectangle [x0, x1) x [y0, y1) (render_draw
+ * box-filters it anew the next frame) */
+static void mark_overlay(Renderer *rd, int x0, int y0, int x1, int y1) {
+    if (rd->nmarks < RENDER_MAX_MARKS) {
+        PxRect r = {x0, y0, x1, y1};
+        rd->marks[rd->nmarks++] = r;
+    } else {
+        rd->nmarks = RENDER_MAX_MARKS + 1;
+    }
+}
+
+/* draw_text into the frame, noted for the next frame */
+static void overlay_text(Renderer *rd, int x0, int y0, int scale, const char *text, const unsigned char ink[3],
+                         const unsigned char halo[3]) {
+    /* glyph cells with their halo: columns -1..5 of each 6-wide cell, rows -1..FONT_ROWS */
+    mark_overlay(rd, x0 - scale, y0 - scale, x0 + (int)strlen(text) * 6 * scale + scale, y0 + (FONT_ROWS + 1) * scale);
+    draw_text(rd->pixels, rd->width, rd->height, x0, y0, scale, text, ink, halo);
 }
 
 /* ------------------------------------------------------------------- colour map --- */
@@ -645,6 +683,7 @@ static void camera_set(Renderer *rd, const double troch[3], const double druj[3]
     }
     double dist = v3_dist(eye, target);
     double n = fmax(0.002, 0.02 * dist), f = 4.0 * dist + 3.0;
+    rd->near_m = n;
     m4_look_at(rd->view, eye, target, up);
     m4_perspective(rd->proj, r->fov_deg, (double)rd->width / (double)rd->height, n, f);
 }
@@ -767,10 +806,15 @@ static GLuint compile_cone(void) {
 
 /* -------------------------------------------------------------- create/destroy --- */
 
-/* deletes the display lists and the context */
+static int make_current(Renderer *rd, ElbowError *err);
+
+/* deletes the framebuffer object, the display lists and the context */
 static void release_gl(Renderer *rd) {
     if (!rd->ctx) return;
-    if (OSMesaMakeCurrent(rd->ctx, rd->glbuf, GL_UNSIGNED_BYTE, rd->gl_w, rd->gl_h)) {
+    if (!make_current(rd, NULL)) {
+        if (rd->fbo) glDeleteFramebuffers(1, &rd->fbo);
+        if (rd->color_tex) glDeleteTextures(1, &rd->color_tex);
+        if (rd->depth_tex) glDeleteTextures(1, &rd->depth_tex);
         for (int i = 0; i < ELBOW_MAX_BODIES; i++)
             if (rd->body_list[i]) glDeleteLists(rd->body_list[i], 1);
         if (rd->tube_list) glDeleteLists(rd->tube_list, 1);
@@ -785,18 +829,76 @@ static void release_gl(Renderer *rd) {
 void render_destroy(Renderer *rd) {
     if (!rd) return;
     release_gl(rd);
-    if (rd->glbuf != rd->pixels) free(rd->glbuf);
+    free(rd->glbuf);
     free(rd->pixels);
     free(rd);
 }
 
-/* makes the renderer's context current and the buffer top row first */
+/* makes the renderer's context current: drawing into its framebuffer object (OSMesa's own
+ * buffer is then 1x1 and unused), else into glbuf top row first; err may be NULL */
 static int make_current(Renderer *rd, ElbowError *err) {
-    if (!OSMesaMakeCurrent(rd->ctx, rd->glbuf, GL_UNSIGNED_BYTE, rd->gl_w, rd->gl_h))
-        return elbow_fail(err, ELBOW_EXIT_RENDER, "render: OSMesaMakeCurrent failed for a %dx%d frame",
-                          rd->gl_w, rd->gl_h);
-    OSMesaPixelStore(OSMESA_Y_UP, 0);
+    int ok = rd->fbo ? OSMesaMakeCurrent(rd->ctx, rd->winsys_px, GL_UNSIGNED_BYTE, 1, 1)
+                     : OSMesaMakeCurrent(rd->ctx, rd->glbuf, GL_UNSIGNED_BYTE, rd->gl_w, rd->gl_h);
+    if (!ok) {
+        if (err) elbow_fail(err, ELBOW_EXIT_RENDER, "render: OSMesaMakeCurrent failed for a %dx%d frame", rd->gl_w, rd->gl_h);
+        return ELBOW_EXIT_RENDER;
+    }
+    if (rd->fbo) glBindFramebuffer(GL_FRAMEBUFFER, rd->fbo);
+    else OSMesaPixelStore(OSMESA_Y_UP, 0);
     return 0;
+}
+
+/* 1 if the GL extension is in the context's list */
+static int has_extension(const char *name) {
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    for (GLint i = 0; i < n; i++) {
+        const GLubyte *e = glGetStringi(GL_EXTENSIONS, (GLuint)i);
+        if (e && strcmp((const char *)e, name) == 0) return 1;
+    }
+    return 0;
+}
+
+/* Draws into a framebuffer object instead of OSMesa's buffer, when the GL has what it takes
+ * (else leaves rd->fbo 0 and GL's state as it was). Why: llvmpipe clears OSMesa's buffer whole,
+ * tile by tile, and OSMesa copies all of it out at glFinish; with textures, render_draw clears
+ * (glClearTexSubImage) and reads back (glReadPixels) only the rectangle the arm can have
+ * drawn in this frame or the last (bench/results.md, "Frames, third pass"). The pixels are the
+ * same: with the clip origin upper left (ARB_clip_control) GL's viewport transform, fill
+ * rule and face orientation for the texture are those it uses for OSMesa's top-row-first
+ * buffer, and row 0 of the texture is the frame's top row (test_render test_fbo_same_pixels). */
+static void setup_fbo(Renderer *rd) {
+    typedef void (*ClipControlFn)(GLenum, GLenum);
+    ClipControlFn clip_control = (ClipControlFn)OSMesaGetProcAddress("glClipControl");
+    if (!clip_control || !has_extension("GL_ARB_clip_control") || !has_extension("GL_ARB_clear_texture") ||
+        !has_extension("GL_ARB_texture_storage") || !has_extension("GL_ARB_framebuffer_object"))
+        return;
+    while (glGetError() != GL_NO_ERROR) {}
+    GLuint tex[2] = {0, 0}, fbo = 0;
+    glGenTextures(2, tex);
+    glBindTexture(GL_TEXTURE_2D, tex[0]);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, rd->gl_w, rd->gl_h);
+    glBindTexture(GL_TEXTURE_2D, tex[1]);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_DEPTH_COMPONENT24, rd->gl_w, rd->gl_h);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex[0], 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, tex[1], 0);
+    int complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    if (complete) clip_control(GL_UPPER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+    if (!complete || glGetError() != GL_NO_ERROR) {
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glDeleteFramebuffers(1, &fbo);
+        glDeleteTextures(2, tex);
+        clip_control(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+        while (glGetError() != GL_NO_ERROR) {}
+        return;
+    }
+    rd->fbo = fbo;
+    rd->color_tex = tex[0];
+    rd->depth_tex = tex[1];
+    rd->drawn_valid = 0;
 }
 
 Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err) {
@@ -828,7 +930,9 @@ Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err
         rd->ss++;
     rd->gl_w = rd->ss * r->width;
     rd->gl_h = rd->ss * r->height;
-    rd->glbuf = rd->ss > 1 ? malloc((size_t)rd->gl_w * (size_t)rd->gl_h * 4) : rd->pixels;
+    /* a buffer of its own even at ss = 1: render_draw reads back only part of it (the
+     * overlay is written into pixels) */
+    rd->glbuf = malloc((size_t)rd->gl_w * (size_t)rd->gl_h * 4);
     if (!rd->glbuf) {
         elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory for a %dx%d supersampled frame", rd->gl_w, rd->gl_h);
         render_destroy(rd);
@@ -854,9 +958,36 @@ Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err
         render_destroy(rd);
         return NULL;
     }
-    /* static geometry */
-    for (int i = 0; i < m->nbodies; i++)
-        if (m->meshes[i].ntriangles > 0) rd->body_list[i] = compile_mesh(&m->meshes[i]);
+    /* ELBOW_RENDER_FBO: unset = the framebuffer object where GL has what it takes, "0" =
+     * OSMesa's own buffer, "1" = the framebuffer object or an error (test_render compares the
+     * two paths) */
+    const char *use_fbo = getenv("ELBOW_RENDER_FBO");
+    if (!use_fbo || strcmp(use_fbo, "0") != 0) {
+        setup_fbo(rd);
+        if (!rd->fbo && use_fbo && strcmp(use_fbo, "1") == 0) {
+            elbow_fail(err, ELBOW_EXIT_RENDER,
+                       "render: ELBOW_RENDER_FBO=1 but this GL (%s) cannot draw into a framebuffer object "
+                       "(it needs ARB_clip_control, ARB_clear_texture, ARB_texture_storage and ARB_framebuffer_object)",
+                       (const char *)renderer);
+            render_destroy(rd);
+            return NULL;
+        }
+        if (rd->fbo && make_current(rd, err)) {
+            render_destroy(rd);
+            return NULL;
+        }
+    }
+    /* static geometry, and each mesh's box in its body frame (drawn_region) */
+    for (int i = 0; i < m->nbodies; i++) {
+        const Mesh *me = &m->meshes[i];
+        if (me->ntriangles <= 0) continue;
+        rd->body_list[i] = compile_mesh(me);
+        for (int k = 0; k < 3; k++) {
+            rd->mesh_lo[i][k] = INFINITY;
+            rd->mesh_hi[i][k] = -INFINITY;
+        }
+        for (int v = 0; v < me->nvertices; v++) box_add(rd->mesh_lo[i], rd->mesh_hi[i], me->vertices + 3 * v);
+    }
     rd->tube_list = compile_tube();
     rd->sphere_list = compile_sphere();
     rd->cone_list = compile_cone();
@@ -1007,6 +1138,17 @@ static void emit_tube(const double (*p)[3], int n, double r) {
     }
 }
 
+static double muscle_draw_radius(const Renderer *rd, const ElbowModel *m, const SimState *s, int i) {
+    double r = rd->def.muscle_radius;
+    if (rd->def.muscle_width_by_force) {
+        double f = s->muscle[i].tension / muscle_max_force(&m->muscles[i]);
+        if (!(f > 0.0)) f = 0.0;
+        if (f > 1.5) f = 1.5;
+        r *= 0.5 + 1.5 * sqrt(f); /* half the radius slack, twice at max force, 2.3 x at most */
+    }
+    return r;
+}
+
 /* every muscle as a tube along its path, coloured by activation */
 static void draw_muscles(const Renderer *rd, const ElbowModel *m, const SimState *s) {
     double pts[RENDER_MAX_POLYLINE][3], col[3];
@@ -1016,13 +1158,7 @@ static void draw_muscles(const Renderer *rd, const ElbowModel *m, const SimState
         int n = muscle_polyline(s, i, pts, RENDER_MAX_POLYLINE), finite = n >= 2;
         for (int k = 0; k < n && finite; k++) finite = finite3(pts[k]);
         if (!finite) continue;
-        double r = rd->def.muscle_radius;
-        if (rd->def.muscle_width_by_force) {
-            double f = ms->tension / muscle_max_force(&m->muscles[i]);
-            if (!(f > 0.0)) f = 0.0;
-            if (f > 1.5) f = 1.5;
-            r *= 0.5 + 1.5 * sqrt(f); /* half the radius slack, twice at max force, 2.3 x at most */
-        }
+        double r = muscle_draw_radius(rd, m, s, i);
         activation_color(ms->activation, col);
         glColor3dv(col);
         emit_tube((const double (*)[3])pts, n, r);
@@ -1061,7 +1197,7 @@ static void draw_loads(Renderer *rd, const ElbowModel *m, const SimState *s) {
 }
 
 /* the magnitude of each drawn load, "12.3 N", beside its arrow tip */
-static void draw_load_labels(const Renderer *rd) {
+static void draw_load_labels(Renderer *rd) {
     int sc = overlay_scale(rd->height);
     const unsigned char ink[3] = {10, 90, 25};
     unsigned char halo[3];
@@ -1075,7 +1211,7 @@ static void draw_load_labels(const Renderer *rd) {
         int x = (int)lround(px) + 5 * sc, y = (int)lround(py) - (FONT_ROWS * sc) / 2;
         int w = (int)strlen(text) * 6 * sc;
         if (x + w > rd->width - 2 * sc) x = (int)lround(px) - 5 * sc - w; /* left of the tip near the edge */
-        draw_text(rd->pixels, rd->width, rd->height, x, y, sc, text, ink, halo);
+        overlay_text(rd, x, y, sc, text, ink, halo);
     }
 }
 
@@ -1244,7 +1380,7 @@ static void draw_overlay(Renderer *rd, const ElbowModel *m, const SimState *s) {
     unsigned char bgc[3];
     for (int k = 0; k < 3; k++) bgc[k] = (unsigned char)lround(255.0 * bg[k]);
     int sc = overlay_scale(rd->height);
-    draw_text(rd->pixels, rd->width, rd->height, 4 * sc, 2 * sc, sc, text, ink, bgc);
+    overlay_text(rd, 4 * sc, 2 * sc, sc, text, ink, bgc);
     if (rd->band_bottom > 0 && rd->def.draw_muscles && m->nmuscles > 0) {
         int cw = 6 * sc, bar_w = 64 * sc, bar_h = 5 * sc;
         int y_text = rd->height - rd->band_bottom + 2 * sc;
@@ -1252,10 +1388,11 @@ static void draw_overlay(Renderer *rd, const ElbowModel *m, const SimState *s) {
         int bx1 = x1 - 2 * sc, bx0 = bx1 - bar_w; /* the ramp */
         int x0 = bx0 - 2 * sc - cw;          /* "0" */
         int xl = x0 - 11 * cw;               /* "activation " */
-        draw_text(rd->pixels, rd->width, rd->height, xl, y_text, sc, "activation", ink, bgc);
-        draw_text(rd->pixels, rd->width, rd->height, x0, y_text, sc, "0", ink, bgc);
-        draw_text(rd->pixels, rd->width, rd->height, x1, y_text, sc, "1", ink, bgc);
+        overlay_text(rd, xl, y_text, sc, "activation", ink, bgc);
+        overlay_text(rd, x0, y_text, sc, "0", ink, bgc);
+        overlay_text(rd, x1, y_text, sc, "1", ink, bgc);
         int by0 = y_text + sc, by1 = by0 + bar_h;
+        mark_overlay(rd, bx0 - 1, by0 - 1, bx1 + 1, by1 + 1); /* the ramp lies within its frame */
         fill_rect(rd, bx0 - 1, by0 - 1, bx1 + 1, by1 + 1, ink); /* frame */
         for (int x = bx0; x < bx1; x++) {
             double c[3];
@@ -1265,6 +1402,159 @@ static void draw_overlay(Renderer *rd, const ElbowModel *m, const SimState *s) {
             fill_rect(rd, x, by0, x + 1, by1, uc);
         }
     }
+}
+
+/* ------------------------------------------------------------- drawn region --- */
+
+/* The rectangle of the GL buffer a frame can draw into, from boxes that contain everything
+ * drawn (convex hulls: a box's projection lies within the bounding rectangle of its projected
+ * corners while all of them are in front of the near plane). full = 1 when that cannot be
+ * said (a point behind the near plane or not finite, the ground grid); then the whole buffer. */
+typedef struct {
+    double x0, y0, x1, y1; /* [px, GL buffer] */
+    int full;
+} RegionAcc;
+
+/* adds point w [m, world] */
+static void region_point(const Renderer *rd, RegionAcc *a, const double w[3]) {
+    double e[4], c[4];
+    for (int i = 0; i < 4; i++)
+        e[i] = rd->view[i] * w[0] + rd->view[4 + i] * w[1] + rd->view[8 + i] * w[2] + rd->view[12 + i];
+    for (int i = 0; i < 4; i++)
+        c[i] = rd->proj[i] * e[0] + rd->proj[4 + i] * e[1] + rd->proj[8 + i] * e[2] + rd->proj[12 + i] * e[3];
+    /* clip w = the eye-space depth: in front of the near plane, with a margin for rounding */
+    if (!(c[3] > 1.001 * rd->near_m) || !isfinite(c[0]) || !isfinite(c[1])) {
+        a->full = 1;
+        return;
+    }
+    double x = (c[0] / c[3] + 1.0) * 0.5 * rd->gl_w, y = (1.0 - c[1] / c[3]) * 0.5 * rd->gl_h;
+    a->x0 = min_of(a->x0, x);
+    a->x1 = max_of(a->x1, x);
+    a->y0 = min_of(a->y0, y);
+    a->y1 = max_of(a->y1, y);
+}
+
+/* adds the cube of half side r [m] about c [m, world] (it contains the ball of radius r) */
+static void region_cube(const Renderer *rd, RegionAcc *a, const double c[3], double r) {
+    if (!finite3(c) || !isfinite(r)) {
+        a->full = 1;
+        return;
+    }
+    for (int k = 0; k < 8; k++) {
+        double w[3] = {c[0] + ((k & 1) ? r : -r), c[1] + ((k & 2) ? r : -r), c[2] + ((k & 4) ? r : -r)};
+        region_point(rd, a, w);
+    }
+}
+
+/* the muscle tube radius [m] render_draw draws muscle i with */
+static double muscle_draw_radius(const Renderer *rd, const ElbowModel *m, const SimState *s, int i);
+
+/* where render_draw can draw this frame: the bones' mesh boxes in their poses, every drawn
+ * muscle polyline point with twice its tube radius (emit_tube stretches rings in bends by at
+ * most 2), the load arrows, axes, wrap surfaces and marks; 2 px more on each side (lines are
+ * ss px wide; pixels whose centre is covered); clamped to the buffer */
+static PxRect drawn_region(const Renderer *rd, const ElbowModel *m, const SimState *s) {
+    const RenderDef *r = &rd->def;
+    RegionAcc a = {INFINITY, INFINITY, -INFINITY, -INFINITY, r->draw_grid};
+    for (int i = 0; i < m->nbodies && !a.full; i++) {
+        if (!rd->body_list[i]) continue;
+        double R[9], t[3];
+        sim_body_pose(s, i, R, t);
+        for (int k = 0; k < 8; k++) {
+            double b[3], w[3];
+            for (int j = 0; j < 3; j++) b[j] = ((k >> j) & 1) ? rd->mesh_hi[i][j] : rd->mesh_lo[i][j];
+            m3_mulv(w, R, b);
+            v3_add(w, w, t);
+            region_point(rd, &a, w);
+        }
+    }
+    if (r->draw_muscles && m->nmuscles > 0 && s->muscle) {
+        double pts[RENDER_MAX_POLYLINE][3];
+        for (int i = 0; i < m->nmuscles && !a.full; i++) {
+            int n = muscle_polyline(s, i, pts, RENDER_MAX_POLYLINE), finite = n >= 2;
+            for (int k = 0; k < n && finite; k++) finite = finite3(pts[k]);
+            if (!finite) continue; /* draw_muscles skips it too */
+            double rr = 2.0 * muscle_draw_radius(rd, m, s, i);
+            for (int k = 0; k < n && !a.full; k++) region_cube(rd, &a, pts[k], rr);
+        }
+    }
+    if (r->draw_loads)
+        for (int k = 0; k < m->nloads && !a.full; k++) {
+            double f[3], p[3], tip[3];
+            load_now(m, s, k, f);
+            double mag = v3_norm(f);
+            if (!(mag > 1e-9) || !isfinite(mag)) continue;
+            sim_point_world(s, m->loads[k].body, m->loads[k].point, p);
+            double len = fmin(RENDER_LOAD_M_PER_N * mag, RENDER_LOAD_MAX_LEN);
+            v3_madd(tip, p, f, len / mag);
+            double rr = fmax(0.006, 0.3 * fmin(0.35 * len, 0.03)); /* the cone's base, wider than the shaft */
+            region_cube(rd, &a, p, rr);
+            region_cube(rd, &a, tip, rr);
+        }
+    if (r->draw_axes && !a.full) {
+        const ElbowDef *d = &m->elbow;
+        double c[3], ax[3], p[3], q[3];
+        sim_point_world(s, d->humerus, d->trochlea, c);
+        sim_flexion_axis_world(s, ax);
+        v3_madd(p, c, ax, -0.07);
+        v3_madd(q, c, ax, 0.07);
+        region_cube(rd, &a, p, 0.002);
+        region_cube(rd, &a, q, 0.002);
+        sim_point_world(s, d->ulna, d->capitulum, p);
+        sim_point_world(s, d->ulna, d->druj, q);
+        region_cube(rd, &a, p, 0.02 + 0.002);
+        region_cube(rd, &a, q, 0.02 + 0.002);
+    }
+    if (r->draw_wraps)
+        for (int i = 0; i < m->nmuscles && !a.full; i++)
+            for (int w = 0; w < m->muscles[i].nwraps; w++) {
+                const WrapDef *wd = &m->muscles[i].wraps[w];
+                double c[3];
+                sim_point_world(s, wd->body, wd->center, c);
+                if (!finite3(c)) continue; /* draw_wraps skips it too */
+                /* a cylinder reaches max(2 radius, 1.5 cm) along its axis and radius across */
+                region_cube(rd, &a, c, wd->kind == WRAP_SPHERE ? wd->radius : fmax(2.0 * wd->radius, 0.015) + wd->radius);
+            }
+    if (r->draw_points)
+        for (int i = 0; i < m->nmuscles && !a.full; i++)
+            for (int k = 0; k < m->muscles[i].npoints; k++) {
+                const PathPointDef *pp = &m->muscles[i].points[k];
+                double w[3];
+                sim_point_world(s, pp->body, pp->point, w);
+                if (finite3(w)) region_cube(rd, &a, w, 1.35 * r->muscle_radius);
+            }
+    if (r->draw_joints && !a.full) {
+        const ElbowDef *d = &m->elbow;
+        double w[3];
+        sim_point_world(s, d->humerus, d->trochlea, w);
+        region_cube(rd, &a, w, 0.006);
+        sim_point_world(s, d->humerus, d->capitulum, w);
+        region_cube(rd, &a, w, 0.006);
+        sim_point_world(s, d->ulna, d->druj, w);
+        region_cube(rd, &a, w, 0.006);
+    }
+    PxRect out = {0, 0, rd->gl_w, rd->gl_h};
+    if (a.full) return out;
+    if (!(a.x0 <= a.x1) || !(a.y0 <= a.y1)) { /* nothing drawn */
+        out.x1 = out.y1 = 0;
+        return out;
+    }
+    const double pad = 2.0 + rd->ss;
+    out.x0 = a.x0 - pad > 0.0 ? (int)floor(a.x0 - pad) : 0;
+    out.y0 = a.y0 - pad > 0.0 ? (int)floor(a.y0 - pad) : 0;
+    out.x1 = a.x1 + pad < rd->gl_w ? (int)ceil(a.x1 + pad) : rd->gl_w;
+    out.y1 = a.y1 + pad < rd->gl_h ? (int)ceil(a.y1 + pad) : rd->gl_h;
+    if (out.x1 < out.x0) out.x1 = out.x0;
+    if (out.y1 < out.y0) out.y1 = out.y0;
+    return out;
+}
+
+/* the smallest rectangle containing both (an empty one adds nothing) */
+static PxRect rect_union(PxRect a, PxRect b) {
+    if (a.x1 <= a.x0 || a.y1 <= a.y0) return b;
+    if (b.x1 <= b.x0 || b.y1 <= b.y0) return a;
+    PxRect u = {a.x0 < b.x0 ? a.x0 : b.x0, a.y0 < b.y0 ? a.y0 : b.y0, a.x1 > b.x1 ? a.x1 : b.x1, a.y1 > b.y1 ? a.y1 : b.y1};
+    return u;
 }
 
 int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError *err) {
@@ -1287,7 +1577,30 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
     glLineWidth((GLfloat)rd->ss);
     glClearColor((GLclampf)r->background[0], (GLclampf)r->background[1], (GLclampf)r->background[2], 1.0f);
     glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    PxRect region = {0, 0, rd->gl_w, rd->gl_h}, fresh = region;
+    int region_only = 0; /* 1: only region of glbuf changes (the rest holds the last frame's samples) */
+    if (rd->fbo) {
+        /* Outside the rectangle the last frame could draw into, the textures still hold the
+         * background and depth 1 (and glbuf the background): clear, draw and read back only
+         * the union of the last frame's rectangle and this one's, the drawing scissored to
+         * this one's. The first frame, and any after an error, clears the whole buffer. */
+        fresh = drawn_region(rd, m, s);
+        if (rd->drawn_valid) region = rect_union(rd->drawn, fresh);
+        region_only = rd->drawn_valid;
+        rd->drawn_valid = 0;
+        int w = region.x1 - region.x0, h = region.y1 - region.y0;
+        if (w > 0 && h > 0) {
+            const GLfloat bg[4] = {(GLfloat)(GLclampf)r->background[0], (GLfloat)(GLclampf)r->background[1],
+                                   (GLfloat)(GLclampf)r->background[2], 1.0f};
+            const GLfloat one = 1.0f;
+            glClearTexSubImage(rd->color_tex, 0, region.x0, region.y0, 0, w, h, 1, GL_RGBA, GL_FLOAT, bg);
+            glClearTexSubImage(rd->depth_tex, 0, region.x0, region.y0, 0, w, h, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &one);
+        }
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(fresh.x0, fresh.y0, fresh.x1 - fresh.x0, fresh.y1 - fresh.y0); /* FBO rows: top first, as the texture's */
+    } else {
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glShadeModel(GL_SMOOTH);
@@ -1335,15 +1648,42 @@ int render_draw(Renderer *rd, const ElbowModel *m, const SimState *s, ElbowError
     if (r->draw_wraps) draw_wraps(rd, m, s);
     if (r->draw_points || r->draw_joints) draw_marks(rd, m, s);
 
-    glFinish();
+    if (rd->fbo) {
+        glDisable(GL_SCISSOR_TEST);
+        int w = region.x1 - region.x0, h = region.y1 - region.y0;
+        if (w > 0 && h > 0) { /* waits for llvmpipe; rows top first into glbuf's rows */
+            glPixelStorei(GL_PACK_ALIGNMENT, 4);
+            glPixelStorei(GL_PACK_ROW_LENGTH, rd->gl_w);
+            glReadPixels(region.x0, region.y0, w, h, GL_RGBA, GL_UNSIGNED_BYTE,
+                         rd->glbuf + ((size_t)region.y0 * (size_t)rd->gl_w + (size_t)region.x0) * 4);
+            glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+        }
+    } else {
+        glFinish();
+    }
     GLenum ge = glGetError();
     if (ge != GL_NO_ERROR)
         return elbow_fail(err, ELBOW_EXIT_RENDER, "render: GL error 0x%04x while drawing t = %g s", (unsigned)ge, s->time);
-    /* the ss x ss samples box-filtered into the frame (ss = 1: GL drew into it), opaque
-     * whatever GL left in alpha */
-    frame_box_filter(rd->glbuf, rd->ss, rd->width, rd->height, rd->pixels);
+    /* the ss x ss samples box-filtered into the frame, opaque whatever GL left in alpha: where
+     * glbuf changed and where the last frame's overlay was (elsewhere pixels hold the same
+     * filtered samples already), else all */
+    if (region_only && rd->nmarks <= RENDER_MAX_MARKS) {
+        const int f = rd->ss;
+        frame_box_filter_rect(rd->glbuf, f, rd->width, rd->height, rd->pixels, region.x0 / f, region.y0 / f,
+                              (region.x1 + f - 1) / f, (region.y1 + f - 1) / f);
+        for (int k = 0; k < rd->nmarks; k++)
+            frame_box_filter_rect(rd->glbuf, f, rd->width, rd->height, rd->pixels, rd->marks[k].x0, rd->marks[k].y0,
+                                  rd->marks[k].x1, rd->marks[k].y1);
+    } else {
+        frame_box_filter(rd->glbuf, rd->ss, rd->width, rd->height, rd->pixels);
+    }
+    rd->nmarks = 0;
     if (r->draw_loads) draw_load_labels(rd);
     if (r->draw_overlay) draw_overlay(rd, m, s);
+    if (rd->fbo) {
+        rd->drawn = fresh;
+        rd->drawn_valid = 1;
+    }
     return 0;
 }
 

@@ -1225,7 +1225,79 @@ static int test_box_filter(void) {
     return 0;
 }
 
-TEST_MAIN(test_box_filter, test_known_pose_pixels, test_flexion_moves_forearm_only, test_muscle_activation_colour,
+
+/* The default frame path draws into a framebuffer object and clears, reads back and
+ * box-filters only the rectangle the arm can have drawn in this frame or the last (render.c
+ * render_draw; ELBOW_RENDER_FBO=1 requires it). It must give the same bytes as drawing into
+ * OSMesa's own buffer, cleared and filtered whole (ELBOW_RENDER_FBO=0), frame after frame while
+ * the arm moves both ways (so that the rectangle grows and shrinks), with every draw key, the
+ * load arrow and its moving label, antialias 1 and 2 (and 3 with a fixed camera), pose
+ * framing and a non-white background. */
+static int test_fbo_same_pixels(void) {
+    static ElbowModel hold;
+    ElbowError err = {0};
+    if (access("scenes/hold_loads.yaml", R_OK) != 0) {
+        printf("  (scenes/hold_loads.yaml not found: skipped)\n");
+        return 0;
+    }
+    ENSURE(run_load_model("scenes/hold_loads.yaml", NULL, 0, &hold, &err) == 0);
+    ENSURE(hold.nloads > 0);
+    struct {
+        int antialias, all_keys;
+        Framing framing;
+        double background[3];
+    } cases[] = {{2, 0, FRAMING_POSE, {1, 1, 1}},
+                 {1, 1, FRAMING_POSE, {0.3, 0.55, 0.123}},
+                 {2, 1, FRAMING_POSE, {0.05, 0.05, 0.1}},
+                 {3, 0, FRAMING_RANGE, {1, 1, 1}}};
+    const char *was = getenv("ELBOW_RENDER_FBO");
+    char saved[16] = "";
+    if (was) snprintf(saved, sizeof saved, "%s", was);
+    int frames = 0, same = 0;
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        RenderDef def = hold.render;
+        def.width = 320;
+        def.height = 240;
+        def.antialias = cases[c].antialias;
+        def.framing = cases[c].framing;
+        v3_copy(def.background, cases[c].background);
+        def.draw_muscles = def.draw_loads = def.draw_overlay = 1;
+        def.draw_axes = def.draw_wraps = def.draw_points = def.draw_joints = cases[c].all_keys;
+        setenv("ELBOW_RENDER_FBO", "0", 1);
+        Renderer *whole = render_create(&hold, &def, &err);
+        setenv("ELBOW_RENDER_FBO", "1", 1);
+        Renderer *fbo = whole ? render_create(&hold, &def, &err) : NULL;
+        if (!fbo) fprintf(stderr, "  %s\n", err.msg);
+        ENSURE(whole && fbo);
+        SimState *s = sim_create(&hold, &err);
+        ENSURE(s != NULL);
+        size_t n = (size_t)render_width(fbo) * (size_t)render_height(fbo) * 4;
+        for (int f = 0; f < 16; f++) {
+            /* up to 140 deg and back down, pronating, and the load swinging round */
+            double flex = 140.0 * (f < 8 ? f / 7.0 : (15 - f) / 7.0), pro = -60.0 + 8.0 * f;
+            sim_set_coordinates(s, DEG2RAD(flex), DEG2RAD(pro), 0, 0);
+            double g[3] = {15.0 * sin(0.7 * f), -20.0 + 2.0 * f, 5.0};
+            s->load_override[0] = 1; /* the force the arrow and its label show */
+            v3_copy(s->load_override_force[0], g);
+            ENSURE(render_draw(whole, &hold, s, &err) == 0);
+            ENSURE(render_draw(fbo, &hold, s, &err) == 0);
+            frames++;
+            if (memcmp(render_pixels(whole), render_pixels(fbo), n) == 0) same++;
+            else fprintf(stderr, "  case %zu frame %d: pixels differ\n", c, f);
+        }
+        sim_destroy(s);
+        render_destroy(whole);
+        render_destroy(fbo);
+    }
+    if (was) setenv("ELBOW_RENDER_FBO", saved, 1);
+    else unsetenv("ELBOW_RENDER_FBO");
+    model_free(&hold);
+    printf("  %d of %d frames byte-identical (framebuffer object, partial clear/read/filter vs whole buffer)\n", same, frames);
+    ENSURE(same == frames);
+    return 0;
+}
+
+TEST_MAIN(test_box_filter, test_fbo_same_pixels, test_known_pose_pixels, test_flexion_moves_forearm_only, test_muscle_activation_colour,
           test_load_arrow, test_overlay, test_deterministic_frames, test_png, test_threaded_png, test_project,
           test_check_def, test_video, test_shipped_scene, test_framing, test_antialias, test_colorbar,
           test_draw_keys)
