@@ -190,22 +190,33 @@ static int glyph_ink(const Glyph *g, int r, int c) {
 
 /* writes text into the RGBA buffer (top row first) at (x0, y0) with integer pixel scale: a
  * one-cell halo in the halo colour first (readable over bones and muscles), then the ink;
- * clipped to the frame */
+ * clipped to the frame. Each glyph's cells, rows -1..FONT_ROWS and columns -1..5, are bit
+ * rows (bit c + 1 = column c): the ink, and for the halo the ink grown by one cell each way
+ * (the cells with ink among their 3x3 neighbours, glyph_ink's test). */
 static void draw_text(unsigned char *px, int w, int h, int x0, int y0, int scale, const char *text,
                       const unsigned char ink[3], const unsigned char halo[3]) {
+    enum { ROWS = FONT_ROWS + 2 };
     for (int pass = 0; pass < 2; pass++)
         for (int k = 0; text[k]; k++) {
             const Glyph *g = font_glyph(text[k]);
             if (!g) continue;
+            unsigned bits[ROWS] = {0}, on[ROWS];
+            for (int r = 0; r < FONT_ROWS; r++)
+                for (int c = 0; c < 5; c++)
+                    if (glyph_ink(g, r, c)) bits[r + 1] |= 1u << (c + 1);
+            for (int i = 0; i < ROWS; i++) {
+                unsigned v = bits[i];
+                if (pass == 0) {
+                    v |= (i > 0 ? bits[i - 1] : 0u) | (i + 1 < ROWS ? bits[i + 1] : 0u);
+                    v = (v | (v << 1) | (v >> 1)) & 0x7Fu;
+                }
+                on[i] = v;
+            }
+            const unsigned char *col = pass == 0 ? halo : ink;
             int gx = x0 + k * 6 * scale;
             for (int r = -1; r <= FONT_ROWS; r++)
                 for (int c = -1; c <= 5; c++) {
-                    int on = glyph_ink(g, r, c);
-                    if (pass == 0 && !on)
-                        for (int dr = -1; dr <= 1 && !on; dr++)
-                            for (int dc = -1; dc <= 1 && !on; dc++) on = glyph_ink(g, r + dr, c + dc);
-                    if (!on) continue;
-                    const unsigned char *col = pass == 0 ? halo : ink;
+                    if (!((on[r + 1] >> (c + 1)) & 1u)) continue;
                     for (int dy = 0; dy < scale; dy++)
                         for (int dx = 0; dx < scale; dx++) {
                             int x = gx + c * scale + dx, y = y0 + r * scale + dy;
