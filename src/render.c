@@ -112,6 +112,8 @@ struct Renderer {
     PxRect marks[RENDER_MAX_MARKS];      /* [px, frame] where the overlay wrote into pixels this frame */
     int nmarks;                          /* RENDER_MAX_MARKS + 1: more than fit (the next frame filters all) */
     double mesh_lo[ELBOW_MAX_BODIES][3], mesh_hi[ELBOW_MAX_BODIES][3]; /* [m, body frame] mesh boxes */
+    double *pose_pts;                    /* [pose_cap][3] frame_pose's points, allocated at create */
+    int pose_cap;
 };
 
 /* ------------------------------------------------------------------ bitmap font --- */
@@ -636,18 +638,23 @@ static void load_now(const ElbowModel *m, const SimState *s, int k, double f[3])
 /* framing: pose: the named view (front, side, top) fitted to the mesh vertices of the current
  * pose (every vertex, up to 5000 per body), from the range-of-motion target; the distance is refitted unless
  * the RenderDef gives one */
-static void frame_pose(Renderer *rd, const ElbowModel *m, const SimState *s) {
-    const RenderDef *r = &rd->def;
+/* the number of points frame_pose fits: the sampled mesh vertices and the load arrows' tips
+ * (0 without meshes) */
+static int pose_points(const ElbowModel *m) {
     int n = 0;
     for (int i = 0; i < m->nbodies; i++)
         if (m->meshes[i].nvertices > 0 && m->meshes[i].vertices) {
             int stride = m->meshes[i].nvertices / 5000 + 1;
             n += (m->meshes[i].nvertices + stride - 1) / stride;
         }
-    if (n == 0) return;
-    n += m->nloads;
-    double *p = malloc((size_t)n * 3 * sizeof *p);
-    if (!p) return;
+    return n > 0 ? n + m->nloads : 0;
+}
+
+static void frame_pose(Renderer *rd, const ElbowModel *m, const SimState *s) {
+    const RenderDef *r = &rd->def;
+    int n = pose_points(m);
+    if (n == 0 || n > rd->pose_cap) return; /* no meshes, or out of memory at create: the last camera */
+    double *p = rd->pose_pts;
     int k = 0;
     for (int l = 0; l < m->nloads; l++) { /* the load arrows drawn in this frame */
         double f[3], a[3];
@@ -672,7 +679,6 @@ static void frame_pose(Renderer *rd, const ElbowModel *m, const SimState *s) {
     v3_scale(rd->center, rd->center, 0.5);
     rd->def.distance = rd->fixed_distance;
     fit_view(p, k, r, rd->box, 1, rd->center, &rd->def.distance);
-    free(p);
 }
 
 /* camera matrices: named views aim at rd->center, follow at the midpoint of the trochlea
@@ -841,6 +847,7 @@ void render_destroy(Renderer *rd) {
     if (!rd) return;
     release_gl(rd);
     free(rd->glbuf);
+    free(rd->pose_pts);
     free(rd->pixels);
     free(rd);
 }
@@ -948,6 +955,16 @@ Renderer *render_create(const ElbowModel *m, const RenderDef *r, ElbowError *err
         elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory for a %dx%d supersampled frame", rd->gl_w, rd->gl_h);
         render_destroy(rd);
         return NULL;
+    }
+    int npose = pose_points(m); /* frame_pose's points, not allocated per frame */
+    if (npose > 0 && r->framing == FRAMING_POSE) {
+        rd->pose_pts = malloc((size_t)npose * 3 * sizeof *rd->pose_pts);
+        if (!rd->pose_pts) {
+            elbow_fail(err, ELBOW_EXIT_RENDER, "render: out of memory for the pose framing's %d points", npose);
+            render_destroy(rd);
+            return NULL;
+        }
+        rd->pose_cap = npose;
     }
     rd->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, NULL);
     if (!rd->ctx) {
