@@ -6,24 +6,30 @@
  * glGetString(GL_RENDERER) == NULL.
  *
  * Frame pipeline (render_draw): camera from the RenderDef and the state (pose framing refits
- * it) -> clear -> grid -> bones (one display list per mesh, compiled once at render_create,
- * placed with the body's pose; GL rotates the normals with the modelview) -> muscle tubes ->
- * load arrows -> joint axes -> wrap surfaces -> path points and joint centres -> glFinish ->
- * supersampled buffer box-filtered into the frame -> load labels, text and colour bar written
- * into the pixels on the CPU.
+ * it) -> the rectangle this frame can draw into (drawn_region) -> clear -> grid -> bones (one
+ * display list per mesh, compiled once at render_create, placed with the body's pose; GL
+ * rotates the normals with the modelview) -> muscle tubes -> load arrows -> joint axes -> wrap
+ * surfaces -> path points and joint centres -> read back -> supersampled buffer box-filtered
+ * into the frame -> load labels, text and colour bar written into the pixels on the CPU.
  *
  * Speed (llvmpipe, 2 cores, 640x480): the meshes are static in their reference frame, so
- * each is recorded once into a display list (Mesa keeps it as a vertex buffer) and placed per
- * frame by the modelview. Back faces are culled for the bones (closed, counter-clockwise
- * solids; a mesh with holes, accepted for drawing, is drawn two-sided) and the muscle tubes,
- * which halves llvmpipe's triangle work. Muscle tubes are generated on the CPU each frame
- * into one glBegin/glEnd batch (a display-list call per segment costs more than the
- * triangles); arrows and axes are unit shapes in display lists, stretched by the modelview
- * (GL_NORMALIZE restores unit normals).
- * Measured with the shipped meshes (19.2k triangles) and nine muscles: ~300-380 frames/s.
+ * each is recorded once into a display list (Mesa keeps it as an indexed vertex buffer: a VBO
+ * with glDrawElements measured no faster) and placed per frame by the modelview. Back faces
+ * are culled for the bones (closed, counter-clockwise solids; a mesh with holes, accepted for
+ * drawing, is drawn two-sided) and the muscle tubes, which halves llvmpipe's triangle work.
+ * Muscle tubes are generated on the CPU each frame into one glBegin/glEnd batch (a
+ * display-list call per segment costs more than the triangles); arrows and axes are unit
+ * shapes in display lists, stretched by the modelview (GL_NORMALIZE restores unit normals).
+ * GL draws into a framebuffer object where the GL has what that takes (setup_fbo): only the
+ * rectangle where this frame or the last one can have drawn is cleared, read back and
+ * box-filtered (the arm covers 15-50 % of the frame), instead of llvmpipe clearing the whole
+ * supersampled buffer tile by tile and OSMesa copying all of it out; the pixels are the same
+ * (test_render test_fbo_same_pixels). What is left is llvmpipe's own per-triangle and
+ * per-sample work (bench/results.md, "Frames, third pass").
  *
  * The OSMesa buffer is bottom-up by default; OSMESA_Y_UP = 0 makes it top row first, the
- * order of render_pixels() and of PNG rows. */
+ * order of render_pixels() and of PNG rows (the framebuffer object's textures are top row
+ * first through the upper-left clip origin). */
 #include "render.h"
 #include "frame_writer.h"
 #include "scene_schema.h"
