@@ -56,10 +56,6 @@
 #include <signal.h>
 #include <unistd.h>
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
-
 #include "kinematics.h"
 #include "path.h"
 #include "vec3.h"
@@ -547,94 +543,6 @@ static void view_dirs(CameraView v, double back[3], double up[3]) {
     }
 }
 
-/* The bounding box (x0, x1, y0, y1) in normalised device coordinates of points p[k] (k = 0,
- * step, 2 step, ... < n) seen from target + D b along -b with screen axes s, u (tv = tan of
- * half the vertical field of view); returns 1 if a point lies behind 0.05 D (it is left out).
- * The plain loop; projected_bounds below gives the same numbers, bit for bit. */
-static int projected_bounds_plain(const double *p, int n, int step, const double target[3], const double b[3],
-                                  const double s[3], const double u[3], double D, double tv, double aspect,
-                                  double out[4]) {
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    int behind = 0;
-    for (int k = 0; k < n; k += step) {
-        double e[3];
-        v3_sub(e, p + 3 * k, target);
-        double z = D - v3_dot(e, b);
-        if (!(z > 0.05 * D)) {
-            behind = 1;
-            continue;
-        }
-        double x = v3_dot(e, s) / (z * tv * aspect), y = v3_dot(e, u) / (z * tv);
-        x0 = min_of(x0, x); x1 = max_of(x1, x);
-        y0 = min_of(y0, y); y1 = max_of(y1, y);
-    }
-    out[0] = x0;
-    out[1] = x1;
-    out[2] = y0;
-    out[3] = y1;
-    return behind;
-}
-
-/* projected_bounds_plain two points at a time in SSE2 lanes: each lane does the same IEEE
- * operations in the same order as the plain loop; min_of/max_of are kept per lane with their
- * NaN rule (a NaN coordinate never enters) and the lanes are joined at the end, which gives
- * the same minimum and maximum (the order can only matter between +0 and -0, which compare
- * equal in every use fit_view makes of them). The pose framing calls this 5 times a frame on
- * ~4000-11000 points. */
-static int projected_bounds(const double *p, int n, int step, const double target[3], const double b[3],
-                            const double s[3], const double u[3], double D, double tv, double aspect, double out[4]) {
-#ifdef __SSE2__
-    const __m128d t0 = _mm_set1_pd(target[0]), t1 = _mm_set1_pd(target[1]), t2 = _mm_set1_pd(target[2]);
-    const __m128d b0 = _mm_set1_pd(b[0]), b1 = _mm_set1_pd(b[1]), b2 = _mm_set1_pd(b[2]);
-    const __m128d s0 = _mm_set1_pd(s[0]), s1 = _mm_set1_pd(s[1]), s2 = _mm_set1_pd(s[2]);
-    const __m128d u0 = _mm_set1_pd(u[0]), u1 = _mm_set1_pd(u[1]), u2 = _mm_set1_pd(u[2]);
-    const __m128d vD = _mm_set1_pd(D), vnear = _mm_set1_pd(0.05 * D), vtv = _mm_set1_pd(tv), vasp = _mm_set1_pd(aspect);
-    __m128d lx0 = _mm_set1_pd(INFINITY), lx1 = _mm_set1_pd(-INFINITY), ly0 = lx0, ly1 = lx1;
-    __m128d behind_any = _mm_setzero_pd();
-    int k = 0;
-    for (; k + step < n; k += 2 * step) {
-        const double *pa = p + 3 * k, *pb = p + 3 * (k + step);
-        const __m128d e0 = _mm_sub_pd(_mm_set_pd(pb[0], pa[0]), t0);
-        const __m128d e1 = _mm_sub_pd(_mm_set_pd(pb[1], pa[1]), t1);
-        const __m128d e2 = _mm_sub_pd(_mm_set_pd(pb[2], pa[2]), t2);
-        /* v3_dot: (a0 b0 + a1 b1) + a2 b2 */
-        const __m128d db = _mm_add_pd(_mm_add_pd(_mm_mul_pd(e0, b0), _mm_mul_pd(e1, b1)), _mm_mul_pd(e2, b2));
-        const __m128d z = _mm_sub_pd(vD, db);
-        const __m128d ok = _mm_cmpgt_pd(z, vnear); /* false for NaN, as !(z > 0.05 D) is true */
-        behind_any = _mm_or_pd(behind_any, _mm_andnot_pd(ok, _mm_castsi128_pd(_mm_set1_epi32(-1))));
-        const __m128d ds = _mm_add_pd(_mm_add_pd(_mm_mul_pd(e0, s0), _mm_mul_pd(e1, s1)), _mm_mul_pd(e2, s2));
-        const __m128d du = _mm_add_pd(_mm_add_pd(_mm_mul_pd(e0, u0), _mm_mul_pd(e1, u1)), _mm_mul_pd(e2, u2));
-        const __m128d ztv = _mm_mul_pd(z, vtv);
-        const __m128d x = _mm_div_pd(ds, _mm_mul_pd(ztv, vasp)), y = _mm_div_pd(du, ztv);
-        /* keep = the accumulator stays (min_of(acc, v): acc < v or v is NaN; or the lane is behind) */
-        const __m128d xnan = _mm_cmpunord_pd(x, x), ynan = _mm_cmpunord_pd(y, y);
-        __m128d keep = _mm_or_pd(_mm_or_pd(_mm_cmplt_pd(lx0, x), xnan), _mm_andnot_pd(ok, _mm_castsi128_pd(_mm_set1_epi32(-1))));
-        lx0 = _mm_or_pd(_mm_and_pd(keep, lx0), _mm_andnot_pd(keep, x));
-        keep = _mm_or_pd(_mm_or_pd(_mm_cmpgt_pd(lx1, x), xnan), _mm_andnot_pd(ok, _mm_castsi128_pd(_mm_set1_epi32(-1))));
-        lx1 = _mm_or_pd(_mm_and_pd(keep, lx1), _mm_andnot_pd(keep, x));
-        keep = _mm_or_pd(_mm_or_pd(_mm_cmplt_pd(ly0, y), ynan), _mm_andnot_pd(ok, _mm_castsi128_pd(_mm_set1_epi32(-1))));
-        ly0 = _mm_or_pd(_mm_and_pd(keep, ly0), _mm_andnot_pd(keep, y));
-        keep = _mm_or_pd(_mm_or_pd(_mm_cmpgt_pd(ly1, y), ynan), _mm_andnot_pd(ok, _mm_castsi128_pd(_mm_set1_epi32(-1))));
-        ly1 = _mm_or_pd(_mm_and_pd(keep, ly1), _mm_andnot_pd(keep, y));
-    }
-    double a[2], c[2], d[2], e[2];
-    _mm_storeu_pd(a, lx0);
-    _mm_storeu_pd(c, lx1);
-    _mm_storeu_pd(d, ly0);
-    _mm_storeu_pd(e, ly1);
-    double tail[4];
-    int behind = projected_bounds_plain(p + 3 * k, n - k, step, target, b, s, u, D, tv, aspect, tail) ||
-                 _mm_movemask_pd(behind_any) != 0;
-    out[0] = min_of(min_of(a[0], a[1]), tail[0]);
-    out[1] = max_of(max_of(c[0], c[1]), tail[1]);
-    out[2] = min_of(min_of(d[0], d[1]), tail[2]);
-    out[3] = max_of(max_of(e[0], e[1]), tail[3]);
-    return behind;
-#else
-    return projected_bounds_plain(p, n, step, target, b, s, u, D, tv, aspect, out);
-#endif
-}
-
 /* Fits a named view to the sample points: the target (moved only when shift) and the distance
  * (only when *dist is 0 on entry) such that every point projects into the box (pixels) and
  * the points' projected bounding box is centred in it. Deterministic fixed-point iteration on
@@ -655,10 +563,21 @@ static void fit_view(const double *p, int n, const RenderDef *r, const int box[4
     double D = fit_d ? 1.0 : *dist;
     int stride = n / 4000 + 1;
     for (int it = 0; it < 60; it++) {
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        int behind = 0;
         int step = it >= 40 ? 1 : stride; /* the fit on a subsample, the final check on all */
-        double bx[4];
-        int behind = projected_bounds(p, n, step, target, b, s, u, D, tv, aspect, bx);
-        double x0 = bx[0], x1 = bx[1], y0 = bx[2], y1 = bx[3];
+        for (int k = 0; k < n; k += step) {
+            double e[3];
+            v3_sub(e, p + 3 * k, target);
+            double z = D - v3_dot(e, b);
+            if (!(z > 0.05 * D)) {
+                behind = 1;
+                continue;
+            }
+            double x = v3_dot(e, s) / (z * tv * aspect), y = v3_dot(e, u) / (z * tv);
+            x0 = min_of(x0, x); x1 = max_of(x1, x);
+            y0 = min_of(y0, y); y1 = max_of(y1, y);
+        }
         int inside = !behind && x0 >= xl && x1 <= xr && y0 >= yb && y1 <= yt;
         if (it >= 40) { /* settle: grow until everything is inside */
             if (inside || !fit_d) break;
