@@ -1172,6 +1172,8 @@ static void emit_tube(const double (*p)[3], int n, double r) {
     }
 }
 
+/* the tube radius [m] muscle i is drawn with: render.muscle_radius, scaled by its tension with
+ * muscle_width_by_force */
 static double muscle_draw_radius(const Renderer *rd, const ElbowModel *m, const SimState *s, int i) {
     double r = rd->def.muscle_radius;
     if (rd->def.muscle_width_by_force) {
@@ -1479,9 +1481,6 @@ static void region_cube(const Renderer *rd, RegionAcc *a, const double c[3], dou
         region_point(rd, a, w);
     }
 }
-
-/* the muscle tube radius [m] render_draw draws muscle i with */
-static double muscle_draw_radius(const Renderer *rd, const ElbowModel *m, const SimState *s, int i);
 
 /* where render_draw can draw this frame: the bones' mesh boxes in their poses, every drawn
  * muscle polyline point with twice its tube radius (emit_tube stretches rings in bends by at
