@@ -4,7 +4,7 @@
  *
  * Run from anywhere (scene paths are absolute, from ELBOW_SOURCE_DIR). Every timed case is
  * the median of several runs (7, --quick 5) after one unmeasured warm-up run. Scratch
- * files go to /tmp/elbow_bench/ and are removed at the end. The table printed at the end
+ * files go to a fresh /tmp/elbow_bench.XXXXXX/ and are removed at the end. The table printed at the end
  * (markdown) is what bench/results.md records; --md also writes it to FILE.
  *
  * Cases (see bench/results.md for the method notes):
@@ -70,7 +70,19 @@
 #endif
 
 #define SRC ELBOW_SOURCE_DIR
-#define SCRATCH "/tmp/elbow_bench"
+/* the scratch folder: mkdtemp /tmp/elbow_bench.XXXXXX at start (so that two benches at once do
+ * not share it), removed at the end */
+static char g_scratch[64] = "/tmp/elbow_bench.XXXXXX";
+#define SCRATCH g_scratch
+
+/* SCRATCH followed by suffix, in one of four rotating static buffers (for argument lists) */
+static const char *scratch_path(const char *suffix) {
+    static char buf[4][160];
+    static int next;
+    char *b = buf[next++ & 3];
+    snprintf(b, sizeof buf[0], "%s%s", g_scratch, suffix);
+    return b;
+}
 #define ELBOW_SCENE SRC "/scenes/elbow.yaml"
 #define BARE_SCENE SRC "/tests/scenes/bare_model.yaml"
 #define MAX_RUNS 16
@@ -371,7 +383,9 @@ static void bench_csv(double nocsv_rate) {
     double dur = (double)g_steps * 0.001;
     char dset[64];
     snprintf(dset, sizeof dset, "experiment.duration=%g", dur);
-    const char *ov[] = {"output.root=" SCRATCH "/out", "output.name=csv", "output.record_every=1", dset};
+    char root_out[200];
+    snprintf(root_out, sizeof root_out, "output.root=%s/out", SCRATCH);
+    const char *ov[] = {root_out, "output.name=csv", "output.record_every=1", dset};
     double rate[MAX_RUNS];
     int n = 0;
     long rows = 0;
@@ -395,7 +409,7 @@ static void bench_csv(double nocsv_rate) {
     row("nine muscles + CSV every step: simulated s per wall s", med * 0.001, "x real time", NULL, 0);
     struct stat st;
     char csv[512];
-    snprintf(csv, sizeof csv, SCRATCH "/out/csv/timeseries.csv");
+    snprintf(csv, sizeof csv, "%s/out/csv/timeseries.csv", SCRATCH);
     long bytes = stat(csv, &st) == 0 ? (long)st.st_size : -1;
     detail("CSV run: %ld rows, %ld bytes (%.0f bytes/row); %.2f us/step vs %.2f without output -> %.2f us per row "
            "(%.0f%% of the step)",
@@ -403,7 +417,7 @@ static void bench_csv(double nocsv_rate) {
            1e6 / med - 1e6 / nocsv_rate, 100.0 * (1.0 / med - 1.0 / nocsv_rate) * med);
     /* the same run writing timeseries.h5 only: the step loop copies each row, the HDF5 writer
      * thread makes and writes the chunks meanwhile */
-    const char *ovh[] = {"output.root=" SCRATCH "/out", "output.name=h5", "output.record_every=1", dset,
+    const char *ovh[] = {root_out, "output.name=h5", "output.record_every=1", dset,
                          "output.format=[hdf5]"};
     double rate_h5[MAX_RUNS];
     int nh = 0;
@@ -536,7 +550,7 @@ static void bench_csv(double nocsv_rate) {
     free(traj);
     sim_destroy(s);
     unload(m);
-    rm_rf(SCRATCH "/out");
+    rm_rf(scratch_path("/out"));
 }
 
 /* ---------------------------------------------------------------- render --- */
@@ -556,7 +570,7 @@ static void bench_render(void) {
     Renderer *r = render_create(m, &rd, &err);
     double t_create = now() - t0;
     if (!r) die("render_create", &err);
-    mkdir(SCRATCH "/frames", 0777);
+    mkdir(scratch_path("/frames"), 0777);
     char path[256];
     /* simulation with a frame every 1/60 s of simulated time */
     long nsteps = g_quick ? 250 : 1000;
@@ -570,7 +584,7 @@ static void bench_render(void) {
         double ts = now();
         for (long k = 0; k <= nsteps; k++) {
             while (s->time + 0.5 * dt >= (double)frame / rd.fps) {
-                snprintf(path, sizeof path, SCRATCH "/frames/frame_%06ld.png", frame + 1);
+                snprintf(path, sizeof path, "%s/frames/frame_%06ld.png", SCRATCH, frame + 1);
                 unlink(path); /* frames are new files only (O_EXCL): the previous run's go first */
                 if (render_draw(r, m, s, &err) || render_write_png(r, path, &err)) die("render", &err);
                 frame++;
@@ -615,7 +629,7 @@ static void bench_render(void) {
         double tdraw = now() - ta;
         ta = now();
         for (int f = 0; f < nf; f++) {
-            snprintf(path, sizeof path, SCRATCH "/frames/only_%06d.png", f);
+            snprintf(path, sizeof path, "%s/frames/only_%06d.png", SCRATCH, f);
             unlink(path);
             if (render_draw(r, m, s, &err) || render_write_png(r, path, &err)) die("render", &err);
         }
@@ -627,7 +641,7 @@ static void bench_render(void) {
             Renderer *ra = aa ? r1 : r;
             ta = now();
             for (int f = 0; f < nf; f++) {
-                snprintf(path, sizeof path, SCRATCH "/frames/thr%d_%d_%06d.png", aa, run + 1, f);
+                snprintf(path, sizeof path, "%s/frames/thr%d_%d_%06d.png", SCRATCH, aa, run + 1, f);
                 unlink(path);
                 if (render_draw(ra, m, s, &err) || frame_writer_submit(fw, render_pixels(ra), path)) die("render (threads)", &err);
             }
@@ -641,13 +655,13 @@ static void bench_render(void) {
         double tvid[2] = {0, 0};
         for (int png = 0; have_ffmpeg && png < 2; png++) {
             ta = now();
-            snprintf(path, sizeof path, SCRATCH "/frames/video_%d.mp4", png);
+            snprintf(path, sizeof path, "%s/frames/video_%d.mp4", SCRATCH, png);
             unlink(path);
             VideoPipe *vp = render_video_open(render_width(r), render_height(r), rd.fps, path, &err);
             if (!vp) die("render_video_open", &err);
             for (int f = 0; f < nfv; f++) {
                 char pp[256];
-                snprintf(pp, sizeof pp, SCRATCH "/frames/vid_%d_%06d.png", run + 1, f);
+                snprintf(pp, sizeof pp, "%s/frames/vid_%d_%06d.png", SCRATCH, run + 1, f);
                 if (png) unlink(pp);
                 if (render_draw(r, m, s, &err)) die("render_draw (video)", &err);
                 if (png && frame_writer_submit(fw, render_pixels(r), pp)) die("render (video + png)", &err);
@@ -694,7 +708,7 @@ static void bench_render(void) {
     sim_destroy(s);
     render_destroy(r);
     unload(m);
-    rm_rf(SCRATCH "/frames");
+    rm_rf(scratch_path("/frames"));
 }
 
 /* ---------------------------------------------------------- muscle share --- */
@@ -1147,7 +1161,7 @@ static void bench_startup_big(void) {
     const char *fmts[] = {"obj", "stl", "ply"};
     const char *names[] = {"ASCII OBJ", "binary STL", "binary PLY"};
     char paths[3][256];
-    for (int i = 0; i < 3; i++) snprintf(paths[i], sizeof paths[i], SCRATCH "/sphere1m.%s", fmts[i]);
+    for (int i = 0; i < 3; i++) snprintf(paths[i], sizeof paths[i], "%s/sphere1m.%s", SCRATCH, fmts[i]);
     write_obj(&sp, paths[0]);
     write_stl(&sp, paths[1]);
     write_ply(&sp, paths[2]);
@@ -1204,7 +1218,9 @@ static void bench_startup_big(void) {
 /* child: the default scene (2 s), simulate only / with its CSV / with CSV and PNG frames
  * at the scene's render settings (640x480, 30 fps) */
 static int child_run(const char *mode) {
-    const char *ov[] = {"output.root=" SCRATCH "/mem", "output.name=run"};
+    char root_mem[200];
+    snprintf(root_mem, sizeof root_mem, "output.root=%s/mem", SCRATCH);
+    const char *ov[] = {root_mem, "output.name=run"};
     if (strcmp(mode, "render") != 0) {
         RunOptions o;
         memset(&o, 0, sizeof o);
@@ -1291,9 +1307,11 @@ static void bench_memory(void) {
     /* the CLI itself */
     double rssd[MAX_RUNS];
     int n = 0;
+    char root_cli[200];
+    snprintf(root_cli, sizeof root_cli, "output.root=%s/mem", SCRATCH);
     for (int run = 0; run < (g_quick ? 3 : 5); run++) {
         char *argv[] = {(char *)ELBOWSIM_EXE, (char *)"run", (char *)ELBOW_SCENE, (char *)"--quiet", (char *)"--force",
-                        (char *)"--set", (char *)"output.root=" SCRATCH "/mem", NULL};
+                        (char *)"--set", root_cli, NULL};
         char out[256];
         struct rusage ru;
         double w;
@@ -1301,7 +1319,7 @@ static void bench_memory(void) {
         rssd[n++] = ru.ru_maxrss / 1024.0;
     }
     if (n) row("peak RSS: `elbowsim run scenes/elbow.yaml` (the CLI)", median(rssd, n), "MiB", NULL, 0);
-    rm_rf(SCRATCH "/mem");
+    rm_rf(scratch_path("/mem"));
 }
 
 /* ----------------------------------------------------------------- sweep --- */
@@ -1321,9 +1339,9 @@ static void bench_sweep(void) {
     for (int j = 0; j < 2; j++) {
         snprintf(cmd[j], sizeof cmd[j],
                  "cd %s && parallel -j%d %s run scenes/biceps_impulse.yaml --quiet --force%s "
-                 "--set output.root=" SCRATCH "/sweep --set output.name=sweep_{} "
+                 "--set output.root=%s/sweep --set output.name=sweep_{} "
                  "--set experiment.stimuli.biceps_radius_27nA.amplitude_nA={} ::: %s",
-                 SRC, j + 1, ELBOWSIM_EXE, dur, vals);
+                 SRC, j + 1, ELBOWSIM_EXE, dur, SCRATCH, vals);
         for (int run = 0; run < runs; run++) {
             char full[1200];
             snprintf(full, sizeof full, "%s >/dev/null 2>&1", cmd[j]);
@@ -1343,9 +1361,9 @@ static void bench_sweep(void) {
         for (int run = 0; run < runs; run++) {
             char full[1200];
             snprintf(full, sizeof full,
-                     "cd %s && %s run scenes/biceps_impulse.yaml --quiet --force%s%s --set output.root=" SCRATCH
+                     "cd %s && %s run scenes/biceps_impulse.yaml --quiet --force%s%s --set output.root=%s"
                      "/sweep --set output.name=one >/dev/null 2>&1",
-                     SRC, ELBOWSIM_EXE, dur, plots[p]);
+                     SRC, ELBOWSIM_EXE, dur, plots[p], SCRATCH);
             double t0 = now();
             if (system(full)) {
                 detail("single run failed: %s", full);
@@ -1362,7 +1380,7 @@ static void bench_sweep(void) {
     row("sweep speed-up -j2 vs -j1 (2 cores)", t1 / t2, "x", NULL, 0);
     detail("command: %s", cmd[0]);
     detail("command: %s", cmd[1]);
-    rm_rf(SCRATCH "/sweep");
+    rm_rf(scratch_path("/sweep"));
 }
 
 /* ------------------------------------------------------------------ report --- */
@@ -1395,6 +1413,9 @@ static int want(const char *only, const char *name) {
 int main(int argc, char **argv) {
     const char *md = NULL, *only = NULL;
     int sweep = 1;
+    /* a child (--child-*) works in its parent's scratch folder */
+    const char *parent_scratch = getenv("ELBOW_BENCH_SCRATCH");
+    if (parent_scratch && strlen(parent_scratch) < sizeof g_scratch) strcpy(g_scratch, parent_scratch);
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--child-startup") && i + 1 < argc) return child_startup(argv[i + 1]);
         if (!strcmp(argv[i], "--child-mesh") && i + 1 < argc) return child_mesh(argv[i + 1]);
@@ -1416,7 +1437,8 @@ int main(int argc, char **argv) {
     ssize_t k = readlink("/proc/self/exe", g_self, sizeof g_self - 1);
     if (k <= 0) die("readlink /proc/self/exe", NULL);
     g_self[k] = 0;
-    mkdir(SCRATCH, 0777);
+    if (!mkdtemp(g_scratch)) die("mkdtemp /tmp/elbow_bench.XXXXXX", NULL);
+    setenv("ELBOW_BENCH_SCRATCH", g_scratch, 1); /* for the --child-* processes */
     machine_info();
     double t_all = now();
     double full_rate = 0;
@@ -1443,6 +1465,6 @@ int main(int argc, char **argv) {
         write_table(f, cmdline);
         fclose(f);
     }
-    rmdir(SCRATCH);
+    rm_rf(SCRATCH); /* the whole scratch folder, leftovers included */
     return 0;
 }
