@@ -292,6 +292,13 @@ static int ply_ascii_number_ok(const char *t, size_t s0, size_t e) {
     return end && *end == '\0' && end != num;
 }
 
+/* the index of an element's first list property, -1 if none */
+static int first_list_prop(const PlyElement *el) {
+    for (int k = 0; k < el->nprops; k++)
+        if (el->props[k].list) return k;
+    return -1;
+}
+
 static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos, int binary, int big_endian,
                          const PlyElement *el, int nel, char *err, size_t errsz) {
     for (int e = 0; e < nel; e++) {
@@ -342,6 +349,13 @@ static int walk_ply_body(const char *path, const char *t, size_t len, size_t pos
                             return elbow_seterr(err, errsz, "mesh '%s': PLY element '%s' %.0f has an invalid list count '%s'",
                                           path, el[e].name, i, num);
                     }
+                    /* a face's index list (its first list) names at least 3 vertices: with empty
+                     * face lists assimp 5.2 grew without bound (> 17 GB) on a following element
+                     * (tests/fuzz/regressions/header-assimp-ply-edge-element-oom) */
+                    if (items < 3 && !strcmp(el[e].name, "face") && k == first_list_prop(&el[e]))
+                        return elbow_seterr(err, errsz,
+                                            "mesh '%s': PLY face %.0f has %.0f vertex indices (a face needs at least 3)",
+                                            path, i, items);
                 }
                 if (binary) {
                     double bytes = items * el[e].props[k].size;

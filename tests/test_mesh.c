@@ -685,6 +685,27 @@ static int test_header_counts_checked_against_size(void) {
     ENSURE(mesh_load(plyl_path, NULL, &m, err, sizeof err) != 0);
     ENSURE(strstr(err, "a list of 2000000000 entries runs past the end of the file") != NULL);
 
+    /* faces with empty index lists, then another element: assimp grew past 17 GB on it (found
+     * by fuzz_mesh_header, regressions/header-assimp-ply-edge-element-oom); binary and ASCII */
+    char ply0[512];
+    n = snprintf(ply0, sizeof ply0,
+                 "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                 "property float z\nelement face 3\nproperty list int int vertex_indices\nelement edge 1\n"
+                 "property int vertex1\nproperty int vertex2\nend_header\n");
+    memset(ply0 + n, 0, 36 + 12 + 8);
+    uint32_t big = 54493350u;
+    memcpy(ply0 + n + 48, &big, 4);
+    const char *ply0_path = tmp_path("empty_faces.ply");
+    ENSURE(write_bytes(ply0_path, ply0, (size_t)n + 56) == 0);
+    ENSURE(mesh_load(ply0_path, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "PLY face 0 has 0 vertex indices (a face needs at least 3)") != NULL);
+    const char ply2a[] = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                         "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n2 0 1\n";
+    ENSURE(write_bytes(ply0_path, ply2a, sizeof ply2a - 1) == 0);
+    ENSURE(mesh_load(ply0_path, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "PLY face 1 has 2 vertex indices (a face needs at least 3)") != NULL);
+
     long grown = peak_rss_kb() - rss0;
     printf("  peak RSS grew by %ld kB over four files promising 10^7..10^9 elements\n", grown);
     ENSURE(grown < 64 * 1024);
