@@ -28,7 +28,8 @@
 #   out) by tests/tools/fit_strength.py: least squares of the relative error, pulled into the
 #   25 % band, with the relaxed arm hanging near full extension, passive and relaxed moments below
 #   0.9 N m from 30 to 120 deg, and every fibre between 0.40 lopt (where MoBL-ARMS' own active
-#   force-length curve reaches zero) and 1.63 lopt (arm26's longest) over the range. The fitted
+#   force-length curve reaches zero) and 1.63 lopt (arm26's longest) over the range, as penalties
+#   (not hard bounds: the four shortest fibres end at 0.393-0.394 lopt). The fitted
 #   operating ranges (fibre / lopt, rigid tendon, flexion 0-145 deg at neutral and pronation
 #   -85..85 deg at 90 deg): biceps_radius 0.39-1.18, biceps_ulna 0.39-1.11, brachialis 0.39-1.06,
 #   brachioradialis 0.39-1.16 (each longest at full extension), triceps 0.66-1.11, anconeus
@@ -134,7 +135,8 @@ model:
     # -> [-0.003, 0.080, 0.022] (5 mm up the lateral supracondylar ridge), radial via x 0.012 ->
     # 0.025 (the belly in front of the radius), a new 15 mm anterior humeral wrap as the biceps':
     # Pigeon's BR within the band at every test angle, 1.47 cm at full extension (was 0.89),
-    # RMS 0.20 cm (tests/tools/fit_moment_arms.py; Murray's model curve, held out, agrees too)
+    # RMS 0.20 cm (tests/tools/fit_moment_arms.py, ranked by the test's band, which spans Pigeon
+    # and Murray: Murray is used here, not held out; 0 and 15 deg are below Pigeon - 0.2 cm)
     brachioradialis:
       law: hill-flv
       hill_flv: {max_isometric_force: 276.0, optimal_fiber_length: 0.1726, tendon_slack_length: 0.1176, pennation_deg: 0}

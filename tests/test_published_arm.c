@@ -54,7 +54,8 @@ typedef struct {
 } ExpectedDeviation;
 
 static const ExpectedDeviation expected_deviations[] = {
-    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996, Murray 1995 held out):
+    /* moment arms [cm] (paths of scenes/elbow_hill.yaml fitted to Pigeon 1996; Murray 1995 held out
+     * except for the anconeus and brachioradialis, whose ranking used the band of both):
      * none */
     /* maximum isometric moments [N m]: Amis is the set the tendon slack lengths were fitted to
      * (tests/tools/fit_strength.py), Buchanan is held out */
@@ -62,12 +63,6 @@ static const ExpectedDeviation expected_deviations[] = {
      "27 N m against 52 (limit 39): every flexor at the peak of its force-length curve would give 27.6 N m "
      "on these moment arms and MoBL-ARMS forces"},
     {"max_Amis", "flexion", 12, "32 N m against 58 (limit 43.5): at most 32.7 N m with every flexor at fL = 1"},
-    {"max_Amis", "flexion", 30,
-     "50.9 N m against 68 (limit 51.0): the fit cannot lift 30 deg without pushing 100 deg above and 145 deg "
-     "below their limits"},
-    {"max_Amis", "extension", 90,
-     "39.0 N m against 52 (limit 39.0): MoBL-ARMS' 2207 N triceps on Pigeon's 1.70 cm arm gives at most "
-     "37 N m, the anconeus 2.8"},
     {"max_Buchanan", "flexion", 40, "62 N m against 45: ours rises faster from extension (Amis' curve does too)"},
     {"max_Buchanan", "flexion", 50, "71 N m against 55: as at 40 deg"},
     {"max_Buchanan", "extension", 20,
@@ -83,7 +78,11 @@ static const ExpectedDeviation expected_deviations[] = {
 #define NEXPECTED (int)(sizeof expected_deviations / sizeof expected_deviations[0])
 
 static int g_used[NEXPECTED];
-static int g_bad, g_agree, g_points;
+static int g_bad, g_agree, g_points, g_on_limit;
+/* [unit of the comparison] a value this close to either end of its band is "on the limit":
+ * neither agreement nor deviation (the strength points: 0.5 N m, a sixth of the digitization's
+ * +/-3 N m; the fit puts several points near 25 %, where a 0.1 N m change would flip a verdict) */
+static double g_limit_margin;
 
 static int expected_index(const char *set, const char *what, double at) {
     for (int k = 0; k < NEXPECTED; k++)
@@ -93,12 +92,26 @@ static int expected_index(const char *set, const char *what, double at) {
     return -1;
 }
 
-static void reset_counts(void) { g_bad = g_agree = g_points = 0; }
+static void reset_counts(void) { g_bad = g_agree = g_points = g_on_limit = 0; }
 
 /* one comparison point: published value `paper` (its spread [lo, hi]), ours */
 static void check(const char *set, const char *what, double at, double paper, double lo, double hi,
                   double ours, const char *unit) {
     int ok = ours >= lo && ours <= hi, k = expected_index(set, what, at);
+    if (g_limit_margin > 0 && (fabs(ours - lo) <= g_limit_margin || fabs(ours - hi) <= g_limit_margin)) {
+        g_points++;
+        g_on_limit++;
+        if (k >= 0) {
+            g_used[k] = 1;
+            g_bad++;
+            printf("  FAIL  %-16s %5.0f deg  ours %8.2f is now on the limit of [%.2f, %.2f] %s: take it off "
+                   "expected_deviations\n", what, at, ours, lo, hi, unit);
+        } else
+            printf("  on the limit %-10s %5.0f deg  published %8.2f [%7.2f, %7.2f]  ours %8.2f %s (within %.2f %s "
+                   "of the band's end: neither agrees nor deviates)\n",
+                   what, at, paper, lo, hi, ours, unit, g_limit_margin, unit);
+        return;
+    }
     g_points++;
     g_agree += ok;
     if (k >= 0) g_used[k] = 1;
@@ -444,6 +457,7 @@ static int test_max_isometric_vs_holzbaur_fig5a(void) {
     st.n = 0;
     ENSURE(read_csv("holzbaur2005_fig5a_max_isometric_moments.csv", strength_row, &st) == 38);
     reset_counts();
+    g_limit_margin = 0.5; /* N m */
     printf("  maximum isometric moment [N m] (> 0 flexing), published within 25 %%:\n");
     for (int k = 0; k < st.n; k++) {
         const StrengthRow *r = &st.r[k];
@@ -456,7 +470,9 @@ static int test_max_isometric_vs_holzbaur_fig5a(void) {
         printf("  [%s] ", r->source);
         check(set, what, r->deg, r->nm, lo, hi, mm, "N m");
     }
-    printf("  %d of %d strength points agree\n", g_agree, g_points);
+    printf("  %d of %d strength points agree, %d on the limit (within %.1f N m of 25 %%)\n", g_agree, g_points,
+           g_on_limit, g_limit_margin);
+    g_limit_margin = 0;
     int bad = g_bad + stale_deviations("max_Amis") + stale_deviations("max_Buchanan");
     ENSURE(bad == 0);
     return 0;

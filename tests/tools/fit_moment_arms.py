@@ -3,7 +3,9 @@
 Feldman 1996 (tests/data/published/pigeon1996_elbow_moment_arms.csv) by a small grid search
 over a few named path parameters per muscle, and report the hold-out comparison with Murray,
 Delp & Buchanan 1995 Fig. 4 (tests/data/published/murray1995_fig4_moment_arms.csv), which the
-fit does not use.
+fit does not use, except for the muscles in BAND_FIRST (anconeus, brachioradialis): their
+candidates are ranked first by inside(), the test's band, which spans Pigeon and Murray, so for
+those two Murray is part of the fit and not a hold-out.
 
 Each candidate path is added to the scene as an extra muscle (`--set model.muscles.fitN=...`),
 so one `elbowsim moment-arms` call evaluates many candidates; `elbowsim check` then rejects a

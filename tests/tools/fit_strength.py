@@ -34,7 +34,8 @@ flexor moment there is below 75 % of Amis', see `bound_at`), subject to (penalti
   * the relaxed moment 0.2 N m below the forearm's weight moment m g d sin(q) (1.6725 kg,
     d = 0.178 m) from 25 to 145 deg, so that the relaxed arm under gravity hangs within 25 deg of
     full extension;
-  * every fitted fibre between 0.40 and 1.63 lopt over flexion 0-145 deg (forearm neutral) and
+  * every fitted fibre between 0.40 and 1.63 lopt (a penalty, not a hard bound: the fit ends with
+    the four shortest at 0.393-0.394) over flexion 0-145 deg (forearm neutral) and
     pronation -85..85 deg at 90 deg flexion: 0.40 is where MoBL-ARMS' own active force-length
     curve (the SimmSpline of the file above) reaches zero; 1.63 the longest operating length of
     OpenSim arm26 (MyoSuite's MyoElbow conversion of it, `range` of BICshort).
