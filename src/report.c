@@ -97,8 +97,8 @@ static const char report_css[] =
 
 /* the page's script: the frame scrubber (slider + play/pause at the run's fps) and, when the
  * page is opened as report.html#selftest, a self-test that writes its verdict into #selftest
- * (every image loaded, the scrubber changes the frame, play advances it, frames.mp4 decodes and
- * lasts its frames at the run's fps) for headless checks */
+ * (every image loaded, the scrubber changes the frame, play advances it, frames.mp4 decodes, lasts
+ * its frames at the run's fps and its last frame decodes after a seek) for headless checks */
 static const char report_js[] =
     "(function(){'use strict';\n"
     "var errors=[];window.addEventListener('error',function(e){\n"
@@ -120,9 +120,16 @@ static const char report_js[] =
     "  btn.addEventListener('click',function(){if(timer)pause();else play();});show(1);}\n"
     "function loaded(im){return new Promise(function(res){if(im.complete)res(im.naturalWidth>0);\n"
     "  else{im.addEventListener('load',function(){res(im.naturalWidth>0);});im.addEventListener('error',function(){res(false);});}});}\n"
+    ;
+/* the rest of the script (two literals: C99 compilers need only 4095 characters in one) */
+static const char report_js_checks[] =
     "function videoLoaded(v){return new Promise(function(res){if(v.error)res({ok:false,why:'error '+v.error.code});\n"
     "  else if(v.readyState>=2)res({ok:true});else{v.addEventListener('loadeddata',function(){res({ok:true});});\n"
     "  v.addEventListener('error',function(){res({ok:false,why:'error '+(v.error?v.error.code:'?')});});v.load();}});}\n"
+    "function videoSeek(v,t){return new Promise(function(res){v.currentTime=t;var k=0,h=setInterval(function(){k++;\n"
+    "  if(v.error){clearInterval(h);res({ok:false,why:'error '+v.error.code});}\n"
+    "  else if(!v.seeking&&v.readyState>=2){clearInterval(h);res({ok:true});}\n"
+    "  else if(k>500){clearInterval(h);res({ok:false,why:'seek to '+t.toFixed(3)+' s did not finish'});}},20);});}\n"
     "function wait(ms){return new Promise(function(r){setTimeout(r,ms);});}\n"
     "async function selftest(){var out=document.getElementById('selftest'),fail=[];\n"
     "  var imgs=Array.prototype.slice.call(document.images),ok=0;\n"
@@ -136,11 +143,12 @@ static const char report_js[] =
     "    scrub='scrubbed to '+n+', played to '+at;}\n"
     "  var V=document.getElementById('video'),vid='';\n"
     "  if(V){var r=await videoLoaded(V);if(!r.ok)fail.push('video did not load: '+r.why);else{\n"
-    "    var want=parseInt(V.getAttribute('data-frames'),10)/(parseFloat(V.getAttribute('data-fps'))||10);\n"
+    "    var vfps=parseFloat(V.getAttribute('data-fps'))||10,vn=parseInt(V.getAttribute('data-frames'),10)||0,want=vn/vfps;\n"
     "    if(!(V.videoWidth>0&&V.videoHeight>0))fail.push('video has no picture');\n"
-    "    if(want>0&&!(Math.abs(V.duration-want)<=1.5/(parseFloat(V.getAttribute('data-fps'))||10)+0.05))\n"
-    "      fail.push('video lasts '+V.duration+' s, metadata says '+want+' s');\n"
-    "    vid='; video '+V.videoWidth+'x'+V.videoHeight+', '+V.duration.toFixed(3)+' s';}}\n"
+    "    if(!(vn>0))fail.push('metadata.yaml gives no frame count for the video');\n"
+    "    else if(!(Math.abs(V.duration-want)<=1.5/vfps+0.05))fail.push('video lasts '+V.duration+' s, metadata says '+want+' s');\n"
+    "    var s=await videoSeek(V,Math.max(0,V.duration-0.5/vfps));if(!s.ok)fail.push('the last frame does not decode: '+s.why);\n"
+    "    vid='; video '+V.videoWidth+'x'+V.videoHeight+', '+V.duration.toFixed(3)+' s'+(s.ok?', last frame decoded':'');}}\n"
     "  if(errors.length)fail.push('script errors: '+errors.join('; '));\n"
     "  out.textContent=(fail.length?'SELFTEST FAIL ':'SELFTEST PASS ')+ok+'/'+imgs.length+' images loaded; '+scrub+\n"
     "    vid+(fail.length?'; '+fail.join('; '):'');}\n"
@@ -324,7 +332,7 @@ int report_write(const char *dir, int quiet, ElbowError *err) {
         fputs("</pre>\n<h2>Resolved scene (scene.resolved.yaml)</h2>\n<pre>", f);
         /* a sweep folder has none: each of its runs has its own */
         html_text(f, scene ? scene : "(none here: a sweep's runs each have theirs, in their own folders)");
-        fprintf(f, "</pre>\n<script>\n%s</script>\n</body></html>\n", report_js);
+        fprintf(f, "</pre>\n<script>\n%s%s</script>\n</body></html>\n", report_js, report_js_checks);
         rc = output_fclose_checked(f, tmp, err);
         snprintf(path, sizeof path, "%s/report.html", dir);
         if (!rc && rename(tmp, path) != 0)

@@ -83,9 +83,29 @@ if command -v ffmpeg >/dev/null; then
   v=$(grep -o 'id="selftest">[^<]*' "$root/vdom.html" | sed 's/^id="selftest">//')
   echo "  browser (video): $v"
   case "$v" in
-    "SELFTEST PASS "*"video 320x240, 2.000 s"*) ok "in chromium: frames.mp4 decodes, 320x240, 2 s (20 frames at 10 fps)" ;;
+    "SELFTEST PASS "*"video 320x240, 2.000 s, last frame decoded"*) ok "in chromium: frames.mp4 decodes, 320x240, 2 s (20 frames at 10 fps), its last frame too" ;;
     *) bad "chromium self-test of the video page: '${v:-no verdict}'" ;;
   esac
+  # frames.mp4 with its last 4 kB of frame data zeroed (ffmpeg writes the index after it, so the
+  # file still opens and says 2 s): the seek to the last frame must fail it
+  cp -r "$vdir" "$root/vtail"
+  /usr/bin/python3 - "$root/vtail/frames.mp4" <<'PYEOF'
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+i = 0
+while i < len(b):
+    size, typ = struct.unpack(">I4s", b[i:i + 8])
+    if size == 1:
+        size = struct.unpack(">Q", b[i + 8:i + 16])[0]
+    if typ == b"mdat":
+        n = min(4096, size - 16)
+        b[i + size - n:i + size] = bytes(n)
+    i += size
+open(sys.argv[1], "wb").write(b)
+PYEOF
+  chrome --virtual-time-budget=20000 --dump-dom "file://$root/vtail/report.html#selftest" >"$root/vdom3.html" 2>/dev/null
+  grep -q 'SELFTEST FAIL.*the last frame does not decode' "$root/vdom3.html" && ok "a frames.mp4 with corrupt last frames fails the self-test" \
+    || bad "a video with a corrupt tail passed: $(grep -o 'id="selftest">[^<]*' "$root/vdom3.html")"
   # a truncated frames.mp4 must fail it
   head -c 2000 "$vdir/frames.mp4" >"$root/cut.mp4" && mv "$root/cut.mp4" "$vdir/frames.mp4"
   chrome --virtual-time-budget=20000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom2.html" 2>/dev/null
