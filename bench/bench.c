@@ -155,6 +155,9 @@ static void rm_rf(const char *dir) {
     if (system(cmd)) fprintf(stderr, "elbow_bench: warning: could not remove %s\n", dir);
 }
 
+/* at exit of the parent: the whole scratch folder, leftovers included */
+static void remove_scratch(void) { rm_rf(g_scratch); }
+
 /* ------------------------------------------------------------------ results --- */
 
 typedef struct {
@@ -1414,8 +1417,9 @@ int main(int argc, char **argv) {
     const char *md = NULL, *only = NULL;
     int sweep = 1;
     /* a child (--child-*) works in its parent's scratch folder */
+    int child = argc > 1 && !strncmp(argv[1], "--child-", 8);
     const char *parent_scratch = getenv("ELBOW_BENCH_SCRATCH");
-    if (parent_scratch && strlen(parent_scratch) < sizeof g_scratch) strcpy(g_scratch, parent_scratch);
+    if (child && parent_scratch && strlen(parent_scratch) < sizeof g_scratch) strcpy(g_scratch, parent_scratch);
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--child-startup") && i + 1 < argc) return child_startup(argv[i + 1]);
         if (!strcmp(argv[i], "--child-mesh") && i + 1 < argc) return child_mesh(argv[i + 1]);
@@ -1437,8 +1441,12 @@ int main(int argc, char **argv) {
     ssize_t k = readlink("/proc/self/exe", g_self, sizeof g_self - 1);
     if (k <= 0) die("readlink /proc/self/exe", NULL);
     g_self[k] = 0;
-    if (!mkdtemp(g_scratch)) die("mkdtemp /tmp/elbow_bench.XXXXXX", NULL);
+    if (!mkdtemp(g_scratch)) {
+        fprintf(stderr, "elbow_bench: mkdtemp %s: %s\n", g_scratch, strerror(errno));
+        return 1;
+    }
     setenv("ELBOW_BENCH_SCRATCH", g_scratch, 1); /* for the --child-* processes */
+    atexit(remove_scratch);                      /* also when die() ends the bench */
     machine_info();
     double t_all = now();
     double full_rate = 0;
@@ -1465,6 +1473,5 @@ int main(int argc, char **argv) {
         write_table(f, cmdline);
         fclose(f);
     }
-    rm_rf(SCRATCH); /* the whole scratch folder, leftovers included */
     return 0;
 }
