@@ -38,9 +38,9 @@ static inline void ensure_tables(void) {
 /* the same powers per biased binary exponent of a normal double (the fast path of
  * decompose): for bexp, q = 16 - floor(e2 log10 2) and the 128-bit power P of pow_hi/pow_lo
  * already shifted right by t - 64 (2..7 for every normal double), so that X 2^F = (4 m
- * P') >> 64 needs no variable shift; P' = P >> (t - 64) is exact wherever P itself is (10^q
- * for 0 <= q <= 51 has at least 7 trailing zero bits at 128 bits), and the few 2^-64 lost
- * elsewhere are far below the shrink. general: 2 for bexp 0 and 0x7ff (subnormals, inf,
+ * P') >> 64 needs no variable shift; P' = P >> (t - 64) is exact for 0 <= q <= 51 (10^q has
+ * at least 7 trailing zero bits at 128 bits); for q = 52..55, where P is still exact, and for
+ * every other q the few 2^-64 lost are far below the shrink (no tie is possible there). general: 2 for bexp 0 and 0x7ff (subnormals, inf,
  * NaN), 1 where a boundary of an even significand can be an exact decimal integer (e - 2 +
  * q >= -1, see decompose_general): those take the general path */
 typedef struct {

@@ -895,8 +895,12 @@ static void setup_fbo(Renderer *rd) {
     typedef void (*ClipControlFn)(GLenum, GLenum);
     ClipControlFn clip_control = (ClipControlFn)OSMesaGetProcAddress("glClipControl");
     if (!clip_control || !has_extension("GL_ARB_clip_control") || !has_extension("GL_ARB_clear_texture") ||
-        !has_extension("GL_ARB_texture_storage") || !has_extension("GL_ARB_framebuffer_object"))
+        !has_extension("GL_ARB_texture_storage") || !has_extension("GL_ARB_framebuffer_object")) {
+        /* has_extension's queries (GL_NUM_EXTENSIONS, glGetStringi) raise an error on a GL
+         * before 3.0: none may be left for render_draw's error check */
+        while (glGetError() != GL_NO_ERROR) {}
         return;
+    }
     while (glGetError() != GL_NO_ERROR) {}
     GLuint tex[2] = {0, 0}, fbo = 0;
     glGenTextures(2, tex);
