@@ -485,6 +485,14 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
                 return elbow_seterr(err, errsz, "mesh '%s': PLY element name '%.*s' is not a name (a letter, then letters, "
                                           "digits or '_', at most 31)", path, (int)(n < 40 ? n : 40), tok);
             snprintf(ename, sizeof ename, "%.*s", (int)(n < 31 ? n : 31), tok);
+            /* each element once: assimp 5.2 sizes its vertex and face arrays by the first
+             * 'vertex' / 'face' element and writes a second one's entries past their end (a
+             * heap overflow no sanitizer sees in the uninstrumented library; valgrind does:
+             * tests/fuzz/regressions/header-assimp-ply-duplicate-element-overflow) */
+            for (int e = 0; e < nel; e++)
+                if (!strcmp(el[e].name, ename))
+                    return elbow_seterr(err, errsz, "mesh '%s': PLY header declares element '%s' twice (each element "
+                                              "once)", path, ename);
             n = line_token(t, headlen, &pos, &tok);
             char num[32];
             snprintf(num, sizeof num, "%.*s", (int)(n < 31 ? n : 31), tok);

@@ -706,6 +706,51 @@ static int test_header_counts_checked_against_size(void) {
     ENSURE(mesh_load(ply0_path, NULL, &m, err, sizeof err) != 0);
     ENSURE(strstr(err, "PLY face 1 has 2 vertex indices (a face needs at least 3)") != NULL);
 
+    /* an element declared twice: assimp sized its vertex (face) array by the first one and
+     * wrote the second one's entries past its end, a heap overflow seen only by valgrind
+     * (found by fuzz_mesh_header, regressions/header-assimp-ply-duplicate-element-overflow);
+     * ASCII vertex twice, binary face twice */
+    const char plydv[] = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                         "property float z\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                         "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n";
+    const char *plyd_path = tmp_path("duplicate_element.ply");
+    ENSURE(write_bytes(plyd_path, plydv, sizeof plydv - 1) == 0);
+    ENSURE(mesh_load(plyd_path, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "PLY header declares element 'vertex' twice (each element once)") != NULL);
+    char plydf[512];
+    n = snprintf(plydf, sizeof plydf,
+                 "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\nelement face 3\n"
+                 "property list uchar int vertex_indices\nend_header\n");
+    static const float tetra[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const int32_t tris[4][3] = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}};
+    memcpy(plydf + n, tetra, sizeof tetra); /* little-endian host assumed, as the header says */
+    size_t at = (size_t)n + sizeof tetra;
+    for (int f = 0; f < 4; f++) {
+        plydf[at++] = 3;
+        memcpy(plydf + at, tris[f], sizeof tris[f]);
+        at += sizeof tris[f];
+    }
+    ENSURE(write_bytes(plyd_path, plydf, at) == 0);
+    ENSURE(mesh_load(plyd_path, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "PLY header declares element 'face' twice (each element once)") != NULL);
+    /* the same faces as one element load */
+    n = snprintf(plydf, sizeof plydf,
+                 "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                 "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n");
+    memcpy(plydf + n, tetra, sizeof tetra);
+    at = (size_t)n + sizeof tetra;
+    for (int f = 0; f < 4; f++) {
+        plydf[at++] = 3;
+        memcpy(plydf + at, tris[f], sizeof tris[f]);
+        at += sizeof tris[f];
+    }
+    ENSURE(write_bytes(plyd_path, plydf, at) == 0);
+    ENSURE(mesh_load(plyd_path, NULL, &m, err, sizeof err) == 0);
+    ENSURE(m.ntriangles == 4);
+    mesh_free(&m);
+
     long grown = peak_rss_kb() - rss0;
     printf("  peak RSS grew by %ld kB over four files promising 10^7..10^9 elements\n", grown);
     ENSURE(grown < 64 * 1024);

@@ -26,6 +26,13 @@ if(ELBOW_FUZZ)
     target_link_options(${h} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_libraries(${h} PRIVATE elbowsim_static)
   endforeach()
+  # the header harness logging every PLY input to $FUZZ_LOG (replay: fuzz_replay --log FILE)
+  add_executable(fuzz_mesh_header_log fuzz_mesh_header.c)
+  set_target_properties(fuzz_mesh_header_log PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_definitions(fuzz_mesh_header_log PRIVATE ELBOW_FUZZ_LOG_INPUTS=1)
+  target_compile_options(fuzz_mesh_header_log PRIVATE -fsanitize=fuzzer ${ELBOW_FUZZ_SAN})
+  target_link_options(fuzz_mesh_header_log PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_mesh_header_log PRIVATE elbowsim_static)
 endif()
 
 if(ELBOW_BUILD_TESTS)
@@ -43,5 +50,13 @@ if(ELBOW_BUILD_TESTS)
              COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_valgrind.sh $<TARGET_FILE:elbowsim>
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(test_valgrind PROPERTIES LABELS slow TIMEOUT 600)
+    # the mesh corpora and every regression under memcheck: assimp is not instrumented, so a
+    # write past (or into freed) assimp memory is invisible to fuzz_replay and the ASan
+    # harnesses, but not to valgrind (regressions/header-assimp-ply-duplicate-*-overflow); ~3 s
+    add_test(NAME fuzz_replay_valgrind
+             COMMAND ${ELBOW_VALGRIND} -q --error-exitcode=9 $<TARGET_FILE:fuzz_replay> tests/fuzz/regressions
+                     tests/fuzz/corpus_mesh_header tests/fuzz/corpus_mesh
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(fuzz_replay_valgrind PROPERTIES TIMEOUT 300)
   endif()
 endif()

@@ -55,16 +55,41 @@ static int fuzz_mesh_header_one(const uint8_t *data, size_t size) {
 }
 
 #ifndef ELBOW_FUZZ_REPLAY
+/* fuzz_mesh_header_log (the same harness with ELBOW_FUZZ_LOG_INPUTS): every PLY input is
+ * appended to the file $FUZZ_LOG as a 4-byte little-endian length and the bytes, so that a
+ * campaign's inputs that never added coverage can be replayed afterwards ("fuzz_replay --log
+ * FILE", e.g. under valgrind, which sees writes inside the uninstrumented assimp that ASan
+ * misses). Its test of the selector byte is a coverage-instrumented branch, so its seeded
+ * campaign is not step for step fuzz_mesh_header's. */
+#ifdef ELBOW_FUZZ_LOG_INPUTS
+static FILE *fuzz_log_file;
+#endif
+
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
     (void)argc;
     (void)argv;
     fuzz_mesh_init();
+#ifdef ELBOW_FUZZ_LOG_INPUTS
+    const char *log_path = getenv("FUZZ_LOG");
+    if (!log_path || !(fuzz_log_file = fopen(log_path, "ab"))) {
+        fprintf(stderr, "fuzz_mesh_header_log: set FUZZ_LOG to a writable file\n");
+        exit(2);
+    }
+#endif
     return 0;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+#ifdef ELBOW_FUZZ_LOG_INPUTS
+    if (size > 0 && (data[0] == 'p' || (data[0] != 's' && (data[0] & 1)))) {
+        uint8_t len[4] = {(uint8_t)size, (uint8_t)(size >> 8), (uint8_t)(size >> 16), (uint8_t)(size >> 24)};
+        fwrite(len, 1, 4, fuzz_log_file);
+        fwrite(data, 1, size, fuzz_log_file);
+        fflush(fuzz_log_file); /* the inputs before a crash are the point */
+    }
+#endif
     fuzz_mesh_header_one(data, size);
     return 0;
 }

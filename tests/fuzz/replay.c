@@ -2,6 +2,7 @@
  * normal build (a CTest test; under ELBOW_SANITIZE it runs with ASan + UBSan too).
  *
  *   fuzz_replay [dir-or-file]...
+ *   fuzz_replay --log FILE [FIRST [LAST]]   (records of a fuzz_mesh_header_log input log)
  *
  * With no arguments (run from the source root): tests/fuzz/corpus_scene and the regressions'
  * scene-* files through fuzz_scene_one(), tests/fuzz/corpus_mesh and the regressions' mesh-*
@@ -141,9 +142,56 @@ static int replay_dir(const char *dir, const char *prefix, OneFn fn, const char 
     return total;
 }
 
+/* fuzz_replay --log FILE [FIRST [LAST]]: the records of a fuzz_mesh_header_log input log
+ * (4-byte little-endian length, bytes) numbered from 0, FIRST..LAST of them, through the header
+ * path, each distinct input once (64-bit FNV-1a hashes), "#N" on stderr before record N runs,
+ * so that under valgrind the last "#N" before an error names the input */
+static int replay_log(int argc, char **argv) {
+    FILE *f = fopen(argv[2], "rb");
+    if (!f) {
+        fprintf(stderr, "fuzz_replay: cannot read %s\n", argv[2]);
+        return 1;
+    }
+    long first = argc > 3 ? atol(argv[3]) : 0, last = argc > 4 ? atol(argv[4]) : -1;
+    size_t cap = (size_t)1 << 22;
+    uint64_t *seen = calloc(cap, sizeof *seen);
+    uint8_t len4[4];
+    long idx = 0, ran = 0, accepted = 0, bad = 0;
+    while (seen && fread(len4, 1, 4, f) == 4) {
+        size_t n = (size_t)len4[0] | (size_t)len4[1] << 8 | (size_t)len4[2] << 16 | (size_t)len4[3] << 24;
+        uint8_t *data = malloc(n ? n : 1); /* exactly sized, as in read_all */
+        if (!data || fread(data, 1, n, f) != n) {
+            free(data);
+            bad = 1;
+            break;
+        }
+        long i = idx++;
+        uint64_t h = 14695981039346656037u;
+        for (size_t k = 0; k < n; k++) h = (h ^ data[k]) * 1099511628211u;
+        h |= 1; /* 0 marks an empty slot */
+        size_t s = (size_t)h & (cap - 1);
+        while (seen[s] && seen[s] != h) s = (s + 1) & (cap - 1);
+        int skip = i < first || (last >= 0 && i > last) || seen[s] == h || ran >= (long)(cap / 2);
+        if (!skip) {
+            seen[s] = h;
+            fprintf(stderr, "#%ld\n", i);
+            accepted += fuzz_mesh_header_one(data, n) == 0;
+            ran++;
+        }
+        free(data);
+        if (last >= 0 && i >= last) break;
+    }
+    fclose(f);
+    free(seen);
+    printf("fuzz_replay: %ld records read from %s%s, %ld distinct ones replayed (%ld accepted)\n", idx, argv[2],
+           bad ? " (the last one cut short)" : "", ran, accepted);
+    return 0;
+}
+
 int main(int argc, char **argv) {
     int failures = 0;
     fuzz_mesh_init();
+    if (argc > 2 && !strcmp(argv[1], "--log")) return replay_log(argc, argv);
     if (argc > 1) {
         for (int i = 1; i < argc; i++) {
             struct stat st;
@@ -151,7 +199,8 @@ int main(int argc, char **argv) {
                 replay_dir(argv[i], NULL, NULL, "scene/mesh/output", &failures);
             } else {
                 int mesh = is_mesh_input(argv[i]), outp = is_output_input(argv[i]);
-                OneFn fn = outp ? fuzz_output_one : strstr(argv[i], "header") ? fuzz_mesh_header_one : mesh ? fuzz_mesh_one : fuzz_scene_one;
+                int header = !outp && strstr(argv[i], "header") != NULL;
+                OneFn fn = outp ? fuzz_output_one : header ? fuzz_mesh_header_one : mesh ? fuzz_mesh_one : fuzz_scene_one;
                 uint8_t *data;
                 size_t len;
                 if (read_all(argv[i], &data, &len)) {
@@ -160,7 +209,8 @@ int main(int argc, char **argv) {
                     continue;
                 }
                 int rc = fn(data, len);
-                printf("fuzz_replay: %s: %s %s\n", outp ? "output" : mesh ? "mesh" : "scene", argv[i], rc == 0 ? "accepted" : "rejected");
+                printf("fuzz_replay: %s: %s %s\n", outp ? "output" : header ? "mesh header" : mesh ? "mesh" : "scene", argv[i],
+                       rc == 0 ? "accepted" : "rejected");
                 free(data);
             }
         }
