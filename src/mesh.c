@@ -489,10 +489,17 @@ static int check_ply(const char *path, const char *t, size_t len, char *err, siz
              * 'vertex' / 'face' element and writes a second one's entries past their end (a
              * heap overflow no sanitizer sees in the uninstrumented library; valgrind does:
              * tests/fuzz/regressions/header-assimp-ply-duplicate-element-overflow) */
-            for (int e = 0; e < nel; e++)
+            for (int e = 0; e < nel; e++) {
                 if (!strcmp(el[e].name, ename))
                     return elbow_seterr(err, errsz, "mesh '%s': PLY header declares element '%s' twice (each element "
                                               "once)", path, ename);
+                /* assimp reads 'tristrips' into the same face array as 'face', sized by the first
+                 * of them: the same overflow (tristrips 1, then face 3) */
+                int faces_e = !strcmp(el[e].name, "face") || !strcmp(el[e].name, "tristrips");
+                if (faces_e && (!strcmp(ename, "face") || !strcmp(ename, "tristrips")))
+                    return elbow_seterr(err, errsz, "mesh '%s': PLY header declares both a 'face' and a 'tristrips' "
+                                              "element (one of them only)", path);
+            }
             n = line_token(t, headlen, &pos, &tok);
             char num[32];
             snprintf(num, sizeof num, "%.*s", (int)(n < 31 ? n : 31), tok);

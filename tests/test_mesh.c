@@ -735,6 +735,14 @@ static int test_header_counts_checked_against_size(void) {
     ENSURE(write_bytes(plyd_path, plydf, at) == 0);
     ENSURE(mesh_load(plyd_path, NULL, &m, err, sizeof err) != 0);
     ENSURE(strstr(err, "PLY header declares element 'face' twice (each element once)") != NULL);
+    /* 'tristrips' fills the same face array: one strip, then three faces overflowed it too */
+    const char plyts[] = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                         "property float z\nelement tristrips 1\nproperty list int int vertex_indices\n"
+                         "element face 3\nproperty list uchar int vertex_indices\nend_header\n"
+                         "0 0 0\n1 0 0\n0 1 0\n0 0 1\n6 0 1 2 3 0 1\n3 0 2 3\n3 0 3 1\n3 1 3 2\n";
+    ENSURE(write_bytes(plyd_path, plyts, sizeof plyts - 1) == 0);
+    ENSURE(mesh_load(plyd_path, NULL, &m, err, sizeof err) != 0);
+    ENSURE(strstr(err, "PLY header declares both a 'face' and a 'tristrips' element (one of them only)") != NULL);
     /* the same faces as one element load */
     n = snprintf(plydf, sizeof plydf,
                  "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
