@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(build-essential cmake pkg-config libode-dev libassimp-dev libfyaml-dev libpng-dev
           libosmesa6-dev libplplot-dev plplot-driver-cairo libnlopt-dev libgsl-dev libqhull-dev libhdf5-dev python3-h5py ffmpeg slurm-wlm munge
           python3-dev python3-numpy python3-pytest python3-matplotlib python3-pandas
-          chromium)  # chromium: tests/test_report.sh opens report.html in a real headless browser
+          chromium valgrind)  # chromium: tests/test_report.sh opens report.html in a real headless browser;
+                              # valgrind: test_valgrind, fuzz_replay_valgrind (assimp is not instrumented for ASan)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
