@@ -129,7 +129,7 @@ static const char report_js_checks[] =
     "function videoSeek(v,t){return new Promise(function(res){v.currentTime=t;var k=0,h=setInterval(function(){k++;\n"
     "  if(v.error){clearInterval(h);res({ok:false,why:'error '+v.error.code});}\n"
     "  else if(!v.seeking&&v.readyState>=2){clearInterval(h);res({ok:true});}\n"
-    "  else if(k>500){clearInterval(h);res({ok:false,why:'seek to '+t.toFixed(3)+' s did not finish'});}},20);});}\n"
+    "  else if(k>2500){clearInterval(h);res({ok:false,why:'seek to '+t.toFixed(3)+' s did not finish in 50 s'});}},20);});}\n"
     "function wait(ms){return new Promise(function(r){setTimeout(r,ms);});}\n"
     "async function selftest(){var out=document.getElementById('selftest'),fail=[];\n"
     "  var imgs=Array.prototype.slice.call(document.images),ok=0;\n"

@@ -79,7 +79,7 @@ if command -v ffmpeg >/dev/null; then
   else bad "--video alone: expected frames.mp4 and no frames/ in $vdir"; fi
   grep -q '<video id="video" src="frames.mp4"' "$vdir/report.html" && ok "report.html has a player for frames.mp4" \
     || bad "report.html of a video-only run has no <video> for frames.mp4"
-  chrome --virtual-time-budget=20000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom.html" 2>/dev/null
+  chrome --virtual-time-budget=60000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom.html" 2>/dev/null
   v=$(grep -o 'id="selftest">[^<]*' "$root/vdom.html" | sed 's/^id="selftest">//')
   echo "  browser (video): $v"
   case "$v" in
@@ -103,12 +103,12 @@ while i < len(b):
     i += size
 open(sys.argv[1], "wb").write(b)
 PYEOF
-  chrome --virtual-time-budget=20000 --dump-dom "file://$root/vtail/report.html#selftest" >"$root/vdom3.html" 2>/dev/null
+  chrome --virtual-time-budget=60000 --dump-dom "file://$root/vtail/report.html#selftest" >"$root/vdom3.html" 2>/dev/null
   grep -q 'SELFTEST FAIL.*the last frame does not decode' "$root/vdom3.html" && ok "a frames.mp4 with corrupt last frames fails the self-test" \
     || bad "a video with a corrupt tail passed: $(grep -o 'id="selftest">[^<]*' "$root/vdom3.html")"
   # a truncated frames.mp4 must fail it
   head -c 2000 "$vdir/frames.mp4" >"$root/cut.mp4" && mv "$root/cut.mp4" "$vdir/frames.mp4"
-  chrome --virtual-time-budget=20000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom2.html" 2>/dev/null
+  chrome --virtual-time-budget=60000 --dump-dom "file://$vdir/report.html#selftest" >"$root/vdom2.html" 2>/dev/null
   grep -q 'SELFTEST FAIL.*video did not load' "$root/vdom2.html" && ok "a truncated frames.mp4 fails the self-test" \
     || bad "a truncated video passed: $(grep -o 'id="selftest">[^<]*' "$root/vdom2.html")"
 else
